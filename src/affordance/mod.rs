@@ -1,0 +1,303 @@
+//! STA functions f_{E,θ}: S × T → A_E.
+//!
+//! An [`Affordance`] is the function; its fields are the signature θ. Given a [`Context`]
+//! (the space E, the state s_E(t), the task τ), [`Affordance::prepare`] resolves what it needs
+//! from the state (the target's pose, the people around) and returns an [`Evaluator`] that
+//! scores any area in [0, 1]. [`evaluate`] fills a whole [`AreaMap`]; [`Windowed`] re-evaluates
+//! only where a local affordance's bounded [`Support`] moved.
+//!
+//! Built-ins, one file each:
+//!
+//! | type | what it scores | support |
+//! | --- | --- | --- |
+//! | [`DistanceBand`] | distance to the target inside [min, max], soft edges | disc |
+//! | [`BearingSector`] | bearing around the target's heading (behind, beside, in front) | none |
+//! | [`PersonalSpace`] | 1 − proxemic cost of people (asymmetric Gaussian, speed-elongated) | disc |
+//! | [`Visibility`] | line of sight to the target within a range | disc |
+//! | [`SemanticLabels`] | label → likelihood, keep-out labels → 0 | none |
+
+mod bearing;
+mod distance;
+mod proxemic;
+mod semantic;
+mod visibility;
+
+pub use bearing::BearingSector;
+pub use distance::DistanceBand;
+pub use proxemic::PersonalSpace;
+pub use semantic::SemanticLabels;
+pub use visibility::Visibility;
+
+use crate::geom::Point2;
+use crate::map::AreaMap;
+use crate::space::{AreaId, Space};
+use crate::state::{Entity, Task, WorldState};
+
+/// What an STA function is evaluated on: E, s_E(t) and τ.
+#[derive(Clone, Copy)]
+pub struct Context<'a> {
+    /// The environment representation E.
+    pub space: &'a dyn Space,
+    /// The world state s_E(t).
+    pub state: &'a WorldState,
+    /// The task τ the map is for.
+    pub task: &'a Task,
+}
+
+impl<'a> Context<'a> {
+    /// The entity the task is about.
+    pub fn target(&self) -> Result<&'a Entity, AffordanceError> {
+        self.state
+            .entity(&self.task.target)
+            .ok_or_else(|| AffordanceError::UnknownEntity(self.task.target.clone()))
+    }
+}
+
+/// A bounded support: outside the disc the affordance is the constant `outside`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Support {
+    /// Centre of the disc.
+    pub centre: Point2,
+    /// Radius, metres.
+    pub radius: f64,
+    /// Value of every area whose centre is outside the disc.
+    pub outside: f32,
+}
+
+/// An STA function f_{E,θ}; its fields are the signature θ.
+pub trait Affordance: Send + Sync {
+    /// Resolves the state this evaluation needs and returns the per-area scorer.
+    fn prepare<'a>(&'a self, ctx: &Context<'a>) -> Result<Box<dyn Evaluator + 'a>, AffordanceError>;
+}
+
+/// An affordance bound to one state: scores areas.
+pub trait Evaluator: Send + Sync {
+    /// Likelihood in [0, 1] that area `area`, whose centre is `at`, affords the task.
+    fn value(&self, area: AreaId, at: Point2) -> f32;
+    /// The bounded support, for local affordances.
+    fn support(&self) -> Option<Support> {
+        None
+    }
+}
+
+/// Errors of affordance evaluation and signatures.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AffordanceError {
+    /// The task names an entity that is not in the state.
+    #[error("the task's target '{0}' is not in the world state")]
+    UnknownEntity(String),
+    /// A signature parameter outside its range.
+    #[error("signature parameter {what} must be {expected}, got {value}")]
+    BadParameter {
+        /// Which parameter.
+        what: String,
+        /// Its range, in words.
+        expected: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An output slice whose length is not the number of areas.
+    #[error("map has {got} values for {expected} areas")]
+    WrongLength {
+        /// Areas in the space.
+        expected: usize,
+        /// Values given.
+        got: usize,
+    },
+}
+
+/// Checks a signature parameter against a range.
+pub(crate) fn check(
+    what: &str,
+    value: f64,
+    ok: impl Fn(f64) -> bool,
+    expected: &'static str,
+) -> Result<(), AffordanceError> {
+    if value.is_finite() && ok(value) {
+        Ok(())
+    } else {
+        Err(AffordanceError::BadParameter { what: what.to_string(), expected, value })
+    }
+}
+
+/// Smooth step from 0 (at `x ≤ 0`) to 1 (at `x ≥ 1`), C¹ continuous.
+pub(crate) fn smoothstep(x: f64) -> f64 {
+    let t = x.clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// 1 inside [lo, hi], falling smoothly to 0 over `soft` outside it (a hard edge if soft = 0).
+pub(crate) fn soft_interval(x: f64, lo: f64, hi: f64, soft: f64) -> f64 {
+    if x < lo {
+        if soft > 0.0 { smoothstep(1.0 - (lo - x) / soft) } else { 0.0 }
+    } else if x > hi {
+        if soft > 0.0 { smoothstep(1.0 - (x - hi) / soft) } else { 0.0 }
+    } else {
+        1.0
+    }
+}
+
+/// Evaluates f_{E,θ}(s_E(t), τ) over every area: A_E^i.
+pub fn evaluate(affordance: &dyn Affordance, ctx: &Context) -> Result<AreaMap, AffordanceError> {
+    let mut out = AreaMap::filled(ctx.space.len(), 0.0);
+    evaluate_into(affordance, ctx, &mut out)?;
+    Ok(out)
+}
+
+/// [`evaluate`] into an existing map (its length must be the number of areas).
+pub fn evaluate_into(
+    affordance: &dyn Affordance,
+    ctx: &Context,
+    out: &mut [f32],
+) -> Result<Option<Support>, AffordanceError> {
+    let n = ctx.space.len();
+    if out.len() != n {
+        return Err(AffordanceError::WrongLength { expected: n, got: out.len() });
+    }
+    let ev = affordance.prepare(ctx)?;
+    let support = ev.support();
+    match support {
+        Some(s) => {
+            out.fill(s.outside);
+            let mut areas = Vec::new();
+            ctx.space.areas_within(s.centre, s.radius, &mut areas);
+            fill_areas(&*ev, ctx.space, &areas, out);
+        }
+        None => fill_all(&*ev, ctx.space, out),
+    }
+    Ok(support)
+}
+
+fn fill_all(ev: &dyn Evaluator, space: &dyn Space, out: &mut [f32]) {
+    use rayon::prelude::*;
+    const CHUNK: usize = 1 << 14;
+    out.par_chunks_mut(CHUNK).enumerate().for_each(|(k, chunk)| {
+        let base = k * CHUNK;
+        for (i, v) in chunk.iter_mut().enumerate() {
+            let a = base + i;
+            *v = ev.value(a, space.centre(a));
+        }
+    });
+}
+
+fn fill_areas(ev: &dyn Evaluator, space: &dyn Space, areas: &[AreaId], out: &mut [f32]) {
+    for &a in areas {
+        out[a] = ev.value(a, space.centre(a));
+    }
+}
+
+/// An affordance map kept up to date across ticks: when the affordance reports a bounded
+/// support both times, only the areas in the old and the new support are recomputed.
+#[derive(Debug, Clone, Default)]
+pub struct Windowed {
+    map: AreaMap,
+    support: Option<Support>,
+    /// Areas evaluated by the last update (for tests and benchmarks).
+    pub last_evaluated: usize,
+}
+
+impl Windowed {
+    /// An empty map, filled by the first [`Windowed::update`].
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// The current map.
+    pub fn map(&self) -> &AreaMap {
+        &self.map
+    }
+    /// Brings the map to the state in `ctx`.
+    pub fn update(
+        &mut self,
+        affordance: &dyn Affordance,
+        ctx: &Context,
+    ) -> Result<&AreaMap, AffordanceError> {
+        let n = ctx.space.len();
+        let ev = affordance.prepare(ctx)?;
+        let new = ev.support();
+        match (self.support, new) {
+            (Some(old), Some(s)) if self.map.len() == n && old.outside == s.outside => {
+                let mut areas = Vec::new();
+                ctx.space.areas_within(old.centre, old.radius, &mut areas);
+                for &a in &areas {
+                    self.map[a] = s.outside;
+                }
+                let cleared = areas.len();
+                ctx.space.areas_within(s.centre, s.radius, &mut areas);
+                fill_areas(&*ev, ctx.space, &areas, &mut self.map);
+                self.last_evaluated = cleared + areas.len();
+            }
+            _ => {
+                self.map = AreaMap::filled(n, 0.0);
+                match new {
+                    Some(s) => {
+                        self.map.fill(s.outside);
+                        let mut areas = Vec::new();
+                        ctx.space.areas_within(s.centre, s.radius, &mut areas);
+                        fill_areas(&*ev, ctx.space, &areas, &mut self.map);
+                    }
+                    None => fill_all(&*ev, ctx.space, &mut self.map),
+                }
+                self.last_evaluated = n;
+            }
+        }
+        self.support = new;
+        Ok(&self.map)
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod testutil {
+    use crate::geom::{Point2, Pose2};
+    use crate::space::GridSpace;
+    use crate::state::{Entity, EntityKind, Task, TaskKind, WorldState};
+
+    /// A 10 m × 10 m open grid at 0.1 m, origin at (−5, −5).
+    pub fn open_grid() -> GridSpace {
+        let row = ".".repeat(100);
+        let rows: Vec<&str> = (0..100).map(|_| row.as_str()).collect();
+        GridSpace::from_ascii(&rows, 0.1, Point2::new(-5.0, -5.0), ".", "").unwrap()
+    }
+
+    /// A person "alice" at the origin facing +x, followed.
+    pub fn alice() -> (WorldState, Task) {
+        let t = Task::new(TaskKind::Follow, "alice");
+        let s = WorldState::new(
+            0.0,
+            vec![Entity::new("alice", EntityKind::Person, Pose2::new(0.0, 0.0, 0.0))],
+            vec![t.clone()],
+        )
+        .unwrap();
+        (s, t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::testutil::*;
+    use super::*;
+    use crate::geom::Pose2;
+
+    #[test]
+    fn windowed_update_matches_full_evaluation() {
+        let g = open_grid();
+        let (mut s, t) = alice();
+        let band = DistanceBand::new(1.0, 1.5, 0.3).unwrap();
+        let mut w = Windowed::new();
+        w.update(&band, &Context { space: &g, state: &s, task: &t }).unwrap();
+        assert_eq!(w.last_evaluated, g.len());
+        s.update(1.0, "alice", Pose2::new(1.0, 0.5, 0.3), Point2::default()).unwrap();
+        let ctx = Context { space: &g, state: &s, task: &t };
+        w.update(&band, &ctx).unwrap();
+        // Two discs of radius 1.8 m: about 2 × 1018 of the 10 000 cells.
+        assert!(w.last_evaluated < g.len() / 4, "evaluated {}", w.last_evaluated);
+        assert_eq!(w.map(), &evaluate(&band, &ctx).unwrap());
+    }
+
+    #[test]
+    fn soft_interval_shape() {
+        assert_eq!(soft_interval(1.2, 1.0, 2.0, 0.5), 1.0);
+        assert_eq!(soft_interval(0.4, 1.0, 2.0, 0.5), 0.0);
+        assert_eq!(soft_interval(0.75, 1.0, 2.0, 0.5), 0.5);
+        assert_eq!(soft_interval(2.01, 1.0, 2.0, 0.0), 0.0);
+    }
+}

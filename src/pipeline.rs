@@ -1,0 +1,231 @@
+//! One tick of a STAM: from s_E(t) and τ to a goal and a path.
+//!
+//! ```text
+//! for each layer i:  A_E^i = f_i(E, s_E(t), τ)        (windowed where the support allows)
+//! A_E  = φ(A_E^1 … A_E^a)
+//! m    = λ(1 − cost) + (1 − λ)·A_E
+//! crop = lethal cost, or any layer below its crop threshold
+//! β    = select(B′ ⊂ areas of A_E ≥ threshold, reachable, not cropped)
+//! path = A*(robot → β, maximising m, never entering crop)
+//! ```
+
+use crate::affordance::{Affordance, Context, Windowed};
+use crate::compose::Phi;
+use crate::error::Error;
+use crate::gain::{check_lambda, gain_map};
+use crate::geom::Pose2;
+use crate::map::AreaMap;
+use crate::plan::{AStar, Path, PlanRequest};
+use crate::select::{Goal, NoGoal, SelectInput, SelectParams, select};
+use crate::space::{Space, is_lethal};
+use crate::state::{Task, WorldState};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// One affordance of the STAM and what it constrains.
+#[derive(Clone)]
+pub struct Layer {
+    /// Name, for reports and pictures.
+    pub name: String,
+    /// The STA function with its signature θ.
+    pub affordance: Arc<dyn Affordance>,
+    /// Areas where this layer is below the threshold are cropped out: never a goal, never on
+    /// a path (a constraint affordance). `None`: the layer only scores.
+    pub crop_below: Option<f32>,
+}
+
+impl Layer {
+    /// A scoring layer.
+    pub fn new(name: impl Into<String>, affordance: impl Affordance + 'static) -> Self {
+        Self { name: name.into(), affordance: Arc::new(affordance), crop_below: None }
+    }
+    /// The same layer as a constraint, cropping where it is below `threshold`.
+    pub fn crop_below(mut self, threshold: f32) -> Self {
+        self.crop_below = Some(threshold);
+        self
+    }
+}
+
+/// Everything a tick needs besides E and s_E(t).
+#[derive(Clone)]
+pub struct Config {
+    /// The affordances A_E^i.
+    pub layers: Vec<Layer>,
+    /// φ.
+    pub phi: Phi,
+    /// φ's value where no layer is known.
+    pub unknown: f32,
+    /// λ of the gain map, in [0, 1].
+    pub lambda: f64,
+    /// Goal selection.
+    pub select: SelectParams,
+    /// Weight w of lost gain in the planner (see [`crate::plan`]).
+    pub gain_weight: f64,
+}
+
+impl Config {
+    /// A configuration with the given layers, φ = product, λ = 0.3, threshold 0.5, top score,
+    /// w = 2.
+    pub fn new(layers: Vec<Layer>) -> Self {
+        Self {
+            layers,
+            phi: Phi::Product,
+            unknown: 0.0,
+            lambda: 0.3,
+            select: SelectParams::default(),
+            gain_weight: 2.0,
+        }
+    }
+    /// Checks φ, λ, the crop thresholds and the selection parameters.
+    pub fn validate(&self) -> Result<(), Error> {
+        self.phi.validate(self.layers.len())?;
+        check_lambda(self.lambda)?;
+        self.select.validate()?;
+        for l in &self.layers {
+            if let Some(c) = l.crop_below
+                && !(0.0..=1.0).contains(&c)
+            {
+                return Err(Error::Parameter(format!(
+                    "crop threshold of layer '{}' must be in [0, 1], got {c}",
+                    l.name
+                )));
+            }
+        }
+        if !(self.gain_weight.is_finite() && self.gain_weight >= 0.0) {
+            return Err(Error::Parameter(format!(
+                "gain weight must be finite and ≥ 0, got {}",
+                self.gain_weight
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// The result of a tick.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// A_E^i, by layer name.
+    pub layers: Vec<(String, AreaMap)>,
+    /// A_E.
+    pub composed: AreaMap,
+    /// The gain map m.
+    pub gain: AreaMap,
+    /// Cropped or lethal areas.
+    pub blocked: Vec<bool>,
+    /// β, or why there is none.
+    pub goal: Result<Goal, NoGoal>,
+    /// The path to β (none when there is no goal).
+    pub path: Option<Path>,
+    /// Time spent evaluating the layers and φ.
+    pub affordance_time: Duration,
+    /// Time spent in selection and planning.
+    pub decision_time: Duration,
+}
+
+/// A STAM: the configuration plus what it keeps between ticks (windowed maps, planner scratch).
+pub struct Stam {
+    config: Config,
+    windows: Vec<Windowed>,
+    planner: AStar,
+}
+
+impl Stam {
+    /// A STAM with a checked configuration.
+    pub fn new(config: Config) -> Result<Self, Error> {
+        config.validate()?;
+        let windows = config.layers.iter().map(|_| Windowed::new()).collect();
+        Ok(Self { config, windows, planner: AStar::new() })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// Runs one tick over `space`, whose normalised cost map is `cost`
+    /// ([`crate::costmap::costmap`]), for task `task` with the robot at `robot`.
+    pub fn tick(
+        &mut self,
+        space: &dyn Space,
+        cost: &[f32],
+        state: &WorldState,
+        task: &Task,
+        robot: Pose2,
+    ) -> Result<Outcome, Error> {
+        let n = space.len();
+        if cost.len() != n {
+            return Err(Error::Parameter(format!("cost map has {} values for {n} areas", cost.len())));
+        }
+        let t0 = Instant::now();
+        let ctx = Context { space, state, task };
+        for (layer, w) in self.config.layers.iter().zip(&mut self.windows) {
+            w.update(&*layer.affordance, &ctx)?;
+        }
+        let maps: Vec<&[f32]> = self.windows.iter().map(|w| &w.map()[..]).collect();
+        let composed = self.config.phi.compose(&maps, self.config.unknown)?;
+        let gain = gain_map(cost, &composed, self.config.lambda)?;
+        let mut blocked: Vec<bool> = cost.iter().map(|&c| is_lethal(c)).collect();
+        for (layer, w) in self.config.layers.iter().zip(&self.windows) {
+            if let Some(c) = layer.crop_below {
+                for (b, &v) in blocked.iter_mut().zip(w.map().iter()) {
+                    *b |= v < c;
+                }
+            }
+        }
+        let affordance_time = t0.elapsed();
+        let t1 = Instant::now();
+        let target = state.entity(&task.target).map(|e| e.pose.position());
+        let input = SelectInput { likelihood: &composed, gain: &gain, blocked: &blocked, robot, target };
+        let goal = select(space, &input, &self.config.select);
+        let path = match &goal {
+            Ok(g) => {
+                // select() located the robot, so this cannot fail.
+                let start = space.locate(robot.position()).unwrap_or(g.area);
+                let req = PlanRequest {
+                    start,
+                    goal: g.area,
+                    gain: Some(&gain),
+                    blocked: Some(&blocked),
+                    gain_weight: self.config.gain_weight,
+                };
+                self.planner.plan(space, &req)?
+            }
+            Err(_) => None,
+        };
+        let layers = self
+            .config
+            .layers
+            .iter()
+            .zip(&self.windows)
+            .map(|(l, w)| (l.name.clone(), w.map().clone()))
+            .collect();
+        Ok(Outcome {
+            layers,
+            composed,
+            gain,
+            blocked,
+            goal,
+            path,
+            affordance_time,
+            decision_time: t1.elapsed(),
+        })
+    }
+}
+
+/// The following STAM of [`Library::following`](crate::library::Library::following): distance
+/// band × behind × personal space (cropping below 0.3) × visibility.
+pub fn following_config() -> Config {
+    let lib = crate::library::Library::following();
+    let layer = |name: &str| {
+        let s = lib.get(name).cloned().ok_or_else(|| format!("missing {name}"));
+        s.map(|s| Layer::new(name, s))
+    };
+    let layers: Vec<Layer> = ["follow-distance", "follow-behind", "personal-space", "target-visible"]
+        .iter()
+        .filter_map(|n| layer(n).ok())
+        .map(|l| if l.name == "personal-space" { l.crop_below(0.3) } else { l })
+        .collect();
+    let mut c = Config::new(layers);
+    c.phi = Phi::WeightedGeometricMean(vec![1.0, 0.5, 1.0, 1.0]);
+    c
+}

@@ -1,0 +1,398 @@
+//! Gain-maximising paths: one A* over any [`Space`].
+//!
+//! A path from the robot to the goal minimises
+//!
+//! Σ over steps  length · (1 + w·(1 − gain(to)) + edge_cost)
+//!
+//! so with all gains 1 and no edge costs it is the shortest path, and lowering the gain of an
+//! area makes crossing it dearer by up to a factor (1 + w). Every step costs at least its
+//! length, so the space's metric [`Space::heuristic`] (octile on grids) stays admissible and A*
+//! returns an optimal path. Areas marked `blocked` (lethal, or cropped out by a constraint
+//! affordance) are never entered; the start may be blocked (a robot that starts inside the
+//! inflation zone can still leave it).
+//!
+//! [`AStar`] keeps its scratch arrays between queries and resets them with a generation
+//! counter, so a query touches only the areas it visits.
+
+use crate::space::{AreaId, Space, Step};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// What to plan.
+#[derive(Debug, Clone, Copy)]
+pub struct PlanRequest<'a> {
+    /// Start area.
+    pub start: AreaId,
+    /// Goal area.
+    pub goal: AreaId,
+    /// Gain of each area in [0, 1]; `None` is gain 1 everywhere (shortest path).
+    pub gain: Option<&'a [f32]>,
+    /// Areas never to enter.
+    pub blocked: Option<&'a [bool]>,
+    /// Weight w of lost gain (≥ 0).
+    pub gain_weight: f64,
+}
+
+impl<'a> PlanRequest<'a> {
+    /// The shortest path from `start` to `goal`.
+    pub fn shortest(start: AreaId, goal: AreaId) -> Self {
+        Self { start, goal, gain: None, blocked: None, gain_weight: 0.0 }
+    }
+}
+
+/// A path found by the planner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Path {
+    /// Areas from start to goal, both included.
+    pub areas: Vec<AreaId>,
+    /// Metric length, metres.
+    pub length: f64,
+    /// The minimised cost.
+    pub cost: f64,
+    /// Areas expanded by the search.
+    pub expanded: usize,
+}
+
+impl Path {
+    /// Mean of `gain` over the path's areas.
+    pub fn mean_gain(&self, gain: &[f32]) -> f64 {
+        if self.areas.is_empty() {
+            return 0.0;
+        }
+        self.areas.iter().map(|&a| gain[a] as f64).sum::<f64>() / self.areas.len() as f64
+    }
+}
+
+/// Requests the planner cannot answer (as opposed to "no path", which is `Ok(None)`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// An area id out of range.
+    #[error("{what} area {area} is out of range (the space has {len} areas)")]
+    BadArea {
+        /// "start" or "goal".
+        what: &'static str,
+        /// The id.
+        area: AreaId,
+        /// Areas in the space.
+        len: usize,
+    },
+    /// A gain or blocked map of the wrong length.
+    #[error("{what} map has {got} values for {len} areas")]
+    WrongLength {
+        /// Which map.
+        what: &'static str,
+        /// Its length.
+        got: usize,
+        /// Areas in the space.
+        len: usize,
+    },
+    /// A gain weight that is negative or not finite.
+    #[error("gain weight must be finite and ≥ 0, got {0}")]
+    BadWeight(f64),
+    /// A space with more areas than the planner indexes (u32).
+    #[error("the space has {0} areas; the planner handles at most 4294967295")]
+    TooLarge(usize),
+}
+
+#[derive(Clone, Copy)]
+struct Entry {
+    f: f64,
+    g: f64,
+    area: u32,
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Entry {}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Entry {
+    /// The max-heap pops the smallest f, and among equal f the largest g (deepest first).
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.f.total_cmp(&self.f).then_with(|| self.g.total_cmp(&o.g))
+    }
+}
+
+const NONE: u32 = u32::MAX;
+
+/// A* (and Dijkstra) with reusable scratch space.
+#[derive(Debug, Default, Clone)]
+pub struct AStar {
+    g: Vec<f64>,
+    parent: Vec<u32>,
+    /// 2·generation when the area's g is valid this query, +1 once it is closed.
+    stamp: Vec<u32>,
+    generation: u32,
+    heap: BinaryHeap<Entry>,
+    steps: Vec<Step>,
+}
+
+impl std::fmt::Debug for Entry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "({} f={} g={})", self.area, self.f, self.g)
+    }
+}
+
+impl AStar {
+    /// A planner with empty scratch space.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    fn reset(&mut self, n: usize) -> Result<(), PlanError> {
+        if n >= NONE as usize {
+            return Err(PlanError::TooLarge(n));
+        }
+        if self.g.len() != n {
+            self.g = vec![f64::INFINITY; n];
+            self.parent = vec![NONE; n];
+            self.stamp = vec![0; n];
+            self.generation = 0;
+        }
+        if self.generation >= u32::MAX / 2 - 1 {
+            self.stamp.fill(0);
+            self.generation = 0;
+        }
+        self.generation += 1;
+        self.heap.clear();
+        Ok(())
+    }
+
+    #[inline]
+    fn open_gen(&self) -> u32 {
+        2 * self.generation
+    }
+
+    /// Plans a path; `Ok(None)` when the goal is blocked or unreachable.
+    pub fn plan<S: Space + ?Sized>(
+        &mut self,
+        space: &S,
+        req: &PlanRequest,
+    ) -> Result<Option<Path>, PlanError> {
+        let n = space.len();
+        check(req, n)?;
+        self.reset(n)?;
+        if req.blocked.is_some_and(|b| b[req.goal]) {
+            return Ok(None);
+        }
+        let w = req.gain_weight;
+        let (goal, open) = (req.goal, self.open_gen());
+        self.g[req.start] = 0.0;
+        self.parent[req.start] = NONE;
+        self.stamp[req.start] = open;
+        self.heap.push(Entry { f: space.heuristic(req.start, goal), g: 0.0, area: req.start as u32 });
+        let mut steps = std::mem::take(&mut self.steps);
+        let mut expanded = 0;
+        let mut found = false;
+        while let Some(Entry { g, area, .. }) = self.heap.pop() {
+            let a = area as usize;
+            if self.stamp[a] != open || g > self.g[a] {
+                continue; // closed already, or a stale entry
+            }
+            self.stamp[a] = open + 1;
+            expanded += 1;
+            if a == goal {
+                found = true;
+                break;
+            }
+            space.neighbours(a, &mut steps);
+            for s in &steps {
+                let b = s.to;
+                if req.blocked.is_some_and(|bl| bl[b]) {
+                    continue;
+                }
+                let mut c = s.length * (1.0 + s.cost as f64);
+                if let Some(gain) = req.gain {
+                    c += s.length * w * (1.0 - gain[b] as f64);
+                }
+                let nb = g + c;
+                let st = self.stamp[b];
+                if st == open + 1 || (st == open && nb >= self.g[b]) {
+                    continue;
+                }
+                self.g[b] = nb;
+                self.parent[b] = area;
+                self.stamp[b] = open;
+                self.heap.push(Entry { f: nb + space.heuristic(b, goal), g: nb, area: b as u32 });
+            }
+        }
+        self.steps = steps;
+        if !found {
+            return Ok(None);
+        }
+        let mut areas = vec![goal];
+        let mut a = goal;
+        while self.parent[a] != NONE {
+            a = self.parent[a] as usize;
+            areas.push(a);
+        }
+        areas.reverse();
+        let length = path_length(space, &areas, &mut self.steps);
+        Ok(Some(Path { areas, length, cost: self.g[goal], expanded }))
+    }
+
+    /// Dijkstra from `start` over unblocked areas: the metric path length to every area
+    /// (`f64::INFINITY` where unreachable).
+    pub fn distances<S: Space + ?Sized>(
+        &mut self,
+        space: &S,
+        start: AreaId,
+        blocked: Option<&[bool]>,
+    ) -> Result<Vec<f64>, PlanError> {
+        let n = space.len();
+        check(&PlanRequest { blocked, ..PlanRequest::shortest(start, start) }, n)?;
+        self.reset(n)?;
+        let open = self.open_gen();
+        let mut dist = vec![f64::INFINITY; n];
+        self.g[start] = 0.0;
+        self.stamp[start] = open;
+        self.heap.push(Entry { f: 0.0, g: 0.0, area: start as u32 });
+        let mut steps = std::mem::take(&mut self.steps);
+        while let Some(Entry { g, area, .. }) = self.heap.pop() {
+            let a = area as usize;
+            if self.stamp[a] != open || g > self.g[a] {
+                continue;
+            }
+            self.stamp[a] = open + 1;
+            dist[a] = g;
+            space.neighbours(a, &mut steps);
+            for s in &steps {
+                let b = s.to;
+                if blocked.is_some_and(|bl| bl[b]) || self.stamp[b] == open + 1 {
+                    continue;
+                }
+                let nb = g + s.length;
+                if self.stamp[b] == open && nb >= self.g[b] {
+                    continue;
+                }
+                self.g[b] = nb;
+                self.stamp[b] = open;
+                self.heap.push(Entry { f: nb, g: nb, area: b as u32 });
+            }
+        }
+        self.steps = steps;
+        Ok(dist)
+    }
+}
+
+fn check(req: &PlanRequest, n: usize) -> Result<(), PlanError> {
+    for (what, area) in [("start", req.start), ("goal", req.goal)] {
+        if area >= n {
+            return Err(PlanError::BadArea { what, area, len: n });
+        }
+    }
+    if let Some(g) = req.gain
+        && g.len() != n
+    {
+        return Err(PlanError::WrongLength { what: "gain", got: g.len(), len: n });
+    }
+    if let Some(b) = req.blocked
+        && b.len() != n
+    {
+        return Err(PlanError::WrongLength { what: "blocked", got: b.len(), len: n });
+    }
+    if !(req.gain_weight.is_finite() && req.gain_weight >= 0.0) {
+        return Err(PlanError::BadWeight(req.gain_weight));
+    }
+    Ok(())
+}
+
+/// Sum of the step lengths along consecutive areas.
+fn path_length<S: Space + ?Sized>(space: &S, areas: &[AreaId], steps: &mut Vec<Step>) -> f64 {
+    areas
+        .windows(2)
+        .map(|w| {
+            space.neighbours(w[0], steps);
+            steps.iter().find(|s| s.to == w[1]).map_or(f64::NAN, |s| s.length)
+        })
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::Point2;
+    use crate::space::GridSpace;
+    use proptest::prelude::*;
+
+    fn grid(rows: &[&str]) -> GridSpace {
+        GridSpace::from_ascii(rows, 1.0, Point2::default(), ".", "").unwrap()
+    }
+
+    #[test]
+    fn shortest_path_around_a_wall() {
+        let g = grid(&[".....", ".###.", "....."]);
+        let mut p = AStar::new();
+        let (s, t) = (g.id(0, 1), g.id(4, 1));
+        let path = p.plan(&g, &PlanRequest::shortest(s, t)).unwrap().unwrap();
+        // No corner cutting: the diagonals at the wall's ends are closed, so 1 + 4 + 1.
+        assert!((path.length - 6.0).abs() < 1e-9, "{}", path.length);
+        assert_eq!(path.areas.first(), Some(&s));
+        assert_eq!(path.areas.last(), Some(&t));
+    }
+
+    #[test]
+    fn low_gain_areas_are_avoided_and_blocked_never_entered() {
+        let g = grid(&[".....", ".....", "....."]);
+        let (s, t) = (g.id(0, 1), g.id(4, 1));
+        let mut gain = vec![1.0f32; g.len()];
+        for i in 1..4 {
+            gain[g.id(i, 1)] = 0.0;
+        }
+        let mut p = AStar::new();
+        let req = PlanRequest { start: s, goal: t, gain: Some(&gain), blocked: None, gain_weight: 5.0 };
+        let path = p.plan(&g, &req).unwrap().unwrap();
+        assert!(path.areas.iter().all(|&a| a == s || a == t || g.cell(a).1 != 1));
+        let mut blocked = vec![false; g.len()];
+        for j in 0..3 {
+            blocked[g.id(2, j)] = true;
+        }
+        let req = PlanRequest { blocked: Some(&blocked), ..PlanRequest::shortest(s, t) };
+        assert_eq!(p.plan(&g, &req).unwrap(), None);
+        assert!(matches!(p.plan(&g, &PlanRequest::shortest(s, 99)), Err(PlanError::BadArea { .. })));
+        let req = PlanRequest { gain_weight: -1.0, ..PlanRequest::shortest(s, t) };
+        assert!(matches!(p.plan(&g, &req), Err(PlanError::BadWeight(_))));
+    }
+
+    #[test]
+    fn dijkstra_agrees_with_astar() {
+        let g = grid(&["..#.....", "..#.##..", "....#...", ".##.#.#.", "........"]);
+        let mut p = AStar::new();
+        let d = p.distances(&g, g.id(0, 0), None).unwrap();
+        for (t, &dt) in d.iter().enumerate() {
+            let a = p.plan(&g, &PlanRequest::shortest(g.id(0, 0), t)).unwrap();
+            match a {
+                Some(path) => assert!((path.length - dt).abs() < 1e-9),
+                None => assert!(dt.is_infinite()),
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        fn paths_respect_blocks_and_lower_bounds(
+            cells in proptest::collection::vec(0u8..10, 144),
+            gains in proptest::collection::vec(0.0f32..=1.0, 144),
+            s in 0usize..144, t in 0usize..144, w in 0.0f64..10.0,
+        ) {
+            let occ = cells.iter().map(|&c| if c < 2 { crate::space::Occupancy::Occupied } else { crate::space::Occupancy::Free }).collect();
+            let g = GridSpace::new(12, 12, 0.5, Point2::default(), occ, Default::default()).unwrap();
+            let blocked: Vec<bool> = cells.iter().map(|&c| c == 2).collect();
+            let req = PlanRequest { start: s, goal: t, gain: Some(&gains), blocked: Some(&blocked), gain_weight: w };
+            if let Some(path) = AStar::new().plan(&g, &req).unwrap() {
+                for &a in &path.areas[1..] {
+                    prop_assert!(g.passable(a) && !blocked[a]);
+                }
+                prop_assert!(path.length + 1e-9 >= g.centre(s).dist(g.centre(t)));
+                prop_assert!(path.cost + 1e-9 >= path.length);
+            }
+        }
+    }
+}

@@ -1,0 +1,368 @@
+//! Goal selection: β ∈ B′, the set of good poses.
+//!
+//! B′ is the set of areas whose likelihood in A_E is at least a threshold, that are not blocked
+//! (lethal or cropped) and that the robot can reach (by a Dijkstra over unblocked areas from
+//! its own area). Among them the goal is chosen by a [`Criterion`]: the top gain, the nearest by
+//! path length (not straight line), the best area of the biggest connected region of B′ (by
+//! total extent), or a weighted mix of the three. The goal pose faces the target when there is
+//! one.
+
+use crate::geom::{Point2, Pose2};
+use crate::plan::AStar;
+use crate::space::{AreaId, Space, Step};
+use serde::{Deserialize, Serialize};
+
+/// How to pick the goal among the admissible areas.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub enum Criterion {
+    /// Highest gain (ties: nearest).
+    #[default]
+    TopScore,
+    /// Shortest path from the robot.
+    Nearest,
+    /// Best gain within the connected admissible region of largest total extent.
+    BiggestRegion,
+    /// Weighted sum of normalised gain, nearness (1 − d/d_max) and region extent
+    /// (extent / largest extent).
+    Weighted {
+        /// Weight of the gain.
+        score: f64,
+        /// Weight of nearness.
+        nearness: f64,
+        /// Weight of the region's extent.
+        region: f64,
+    },
+}
+
+/// Selection parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SelectParams {
+    /// Smallest likelihood of an admissible area, in [0, 1].
+    pub threshold: f32,
+    /// How to choose.
+    pub criterion: Criterion,
+}
+
+impl Default for SelectParams {
+    fn default() -> Self {
+        Self { threshold: 0.5, criterion: Criterion::TopScore }
+    }
+}
+
+/// A bad selection parameter.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("selection parameter {what} must be {expected}, got {value}")]
+pub struct SelectParamError {
+    /// Which parameter.
+    pub what: &'static str,
+    /// Its range.
+    pub expected: &'static str,
+    /// The value.
+    pub value: f64,
+}
+
+impl SelectParams {
+    /// Checks the threshold and the weights.
+    pub fn validate(&self) -> Result<(), SelectParamError> {
+        if !(0.0..=1.0).contains(&self.threshold) {
+            return Err(SelectParamError {
+                what: "threshold",
+                expected: "in [0, 1]",
+                value: self.threshold as f64,
+            });
+        }
+        if let Criterion::Weighted { score, nearness, region } = self.criterion {
+            for (what, v) in
+                [("weighted.score", score), ("weighted.nearness", nearness), ("weighted.region", region)]
+            {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(SelectParamError { what, expected: "finite and ≥ 0", value: v });
+                }
+            }
+            if score + nearness + region <= 0.0 {
+                return Err(SelectParamError { what: "weighted", expected: "weights not all 0", value: 0.0 });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The chosen goal β.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Goal {
+    /// The goal area.
+    pub area: AreaId,
+    /// The goal pose: the area's centre, facing the target if there is one.
+    pub pose: Pose2,
+    /// Its gain.
+    pub gain: f32,
+    /// Its likelihood in A_E.
+    pub likelihood: f32,
+    /// Path length from the robot, metres.
+    pub path_distance: f64,
+    /// Total extent of its admissible region, m².
+    pub region_extent: f64,
+    /// Number of admissible areas |B′|.
+    pub admissible: usize,
+}
+
+/// Why no goal could be chosen.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NoGoal {
+    /// The robot's position is in no area of the space.
+    #[error("the robot at ({x:.2}, {y:.2}) is outside the map")]
+    RobotOutside {
+        /// Robot x.
+        x: f64,
+        /// Robot y.
+        y: f64,
+    },
+    /// No area reaches the likelihood threshold.
+    #[error("no area has likelihood ≥ {threshold} (the best is {best})")]
+    BelowThreshold {
+        /// The threshold.
+        threshold: f32,
+        /// The highest likelihood found.
+        best: f32,
+    },
+    /// Every area above the threshold is lethal or cropped.
+    #[error("all {candidates} areas above the threshold are lethal or cropped")]
+    AllBlocked {
+        /// Areas above the threshold.
+        candidates: usize,
+    },
+    /// None of the remaining areas can be reached from the robot.
+    #[error("none of the {candidates} admissible areas is reachable from the robot")]
+    Unreachable {
+        /// Unblocked areas above the threshold.
+        candidates: usize,
+    },
+    /// Inputs of the wrong length or bad parameters.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// What selection looks at.
+#[derive(Debug, Clone, Copy)]
+pub struct SelectInput<'a> {
+    /// A_E.
+    pub likelihood: &'a [f32],
+    /// The gain map m.
+    pub gain: &'a [f32],
+    /// Areas the robot may not enter (lethal or cropped).
+    pub blocked: &'a [bool],
+    /// The robot's pose.
+    pub robot: Pose2,
+    /// The task's target position, to face.
+    pub target: Option<Point2>,
+}
+
+/// Chooses β ∈ B′.
+pub fn select(space: &dyn Space, input: &SelectInput, params: &SelectParams) -> Result<Goal, NoGoal> {
+    params.validate().map_err(|e| NoGoal::Invalid(e.to_string()))?;
+    let n = space.len();
+    if input.likelihood.len() != n || input.gain.len() != n || input.blocked.len() != n {
+        return Err(NoGoal::Invalid(format!("selection maps must have {n} values")));
+    }
+    let p = input.robot.position();
+    let start = space.locate(p).ok_or(NoGoal::RobotOutside { x: p.x, y: p.y })?;
+    let above: Vec<AreaId> = (0..n).filter(|&a| input.likelihood[a] >= params.threshold).collect();
+    if above.is_empty() {
+        let best = input.likelihood.iter().copied().filter(|v| !v.is_nan()).fold(0.0, f32::max);
+        return Err(NoGoal::BelowThreshold { threshold: params.threshold, best });
+    }
+    let unblocked: Vec<AreaId> = above.iter().copied().filter(|&a| !input.blocked[a]).collect();
+    if unblocked.is_empty() {
+        return Err(NoGoal::AllBlocked { candidates: above.len() });
+    }
+    let dist = AStar::new()
+        .distances(space, start, Some(input.blocked))
+        .map_err(|e| NoGoal::Invalid(e.to_string()))?;
+    let admissible: Vec<AreaId> = unblocked.iter().copied().filter(|&a| dist[a].is_finite()).collect();
+    if admissible.is_empty() {
+        return Err(NoGoal::Unreachable { candidates: unblocked.len() });
+    }
+    let regions = regions(space, &admissible);
+    let region_extent = |a: AreaId| regions.extent[regions.of[a] as usize];
+    let best_by = |key: &dyn Fn(AreaId) -> f64| {
+        admissible
+            .iter()
+            .copied()
+            .max_by(|&a, &b| key(a).total_cmp(&key(b)).then_with(|| dist[b].total_cmp(&dist[a])))
+            .unwrap_or(admissible[0])
+    };
+    let gain = |a: AreaId| input.gain[a] as f64;
+    let area = match params.criterion {
+        Criterion::TopScore => best_by(&gain),
+        Criterion::Nearest => best_by(&|a| -dist[a]),
+        Criterion::BiggestRegion => {
+            let biggest = regions.biggest();
+            best_by(&|a| if regions.of[a] as usize == biggest { gain(a) } else { f64::NEG_INFINITY })
+        }
+        Criterion::Weighted { score, nearness, region } => {
+            let gmax = admissible.iter().map(|&a| gain(a)).fold(0.0, f64::max).max(1e-12);
+            let dmax = admissible.iter().map(|&a| dist[a]).fold(0.0, f64::max).max(1e-12);
+            let emax = regions.extent.iter().copied().fold(0.0, f64::max).max(1e-12);
+            best_by(&|a| {
+                score * gain(a) / gmax + nearness * (1.0 - dist[a] / dmax) + region * region_extent(a) / emax
+            })
+        }
+    };
+    let c = space.centre(area);
+    let heading = match input.target {
+        Some(t) if t.dist(c) > 1e-9 => (t.y - c.y).atan2(t.x - c.x),
+        _ => input.robot.heading,
+    };
+    Ok(Goal {
+        area,
+        pose: Pose2::new(c.x, c.y, heading),
+        gain: input.gain[area],
+        likelihood: input.likelihood[area],
+        path_distance: dist[area],
+        region_extent: region_extent(area),
+        admissible: admissible.len(),
+    })
+}
+
+/// Connected components of a subset of areas (through the space's neighbours).
+struct Regions {
+    /// Region index of each area (u32::MAX outside the subset).
+    of: Vec<u32>,
+    /// Total extent per region.
+    extent: Vec<f64>,
+}
+
+impl Regions {
+    fn biggest(&self) -> usize {
+        (0..self.extent.len()).max_by(|&a, &b| self.extent[a].total_cmp(&self.extent[b])).unwrap_or(0)
+    }
+}
+
+fn regions(space: &dyn Space, members: &[AreaId]) -> Regions {
+    const OUT: u32 = u32::MAX;
+    const UNSEEN: u32 = u32::MAX - 1;
+    let mut of = vec![OUT; space.len()];
+    for &a in members {
+        of[a] = UNSEEN;
+    }
+    let mut extent = Vec::new();
+    let mut stack = Vec::new();
+    let mut steps: Vec<Step> = Vec::new();
+    for &seed in members {
+        if of[seed] != UNSEEN {
+            continue;
+        }
+        let r = extent.len() as u32;
+        let mut total = 0.0;
+        of[seed] = r;
+        stack.push(seed);
+        while let Some(a) = stack.pop() {
+            total += space.extent(a);
+            space.neighbours(a, &mut steps);
+            for s in &steps {
+                if of[s.to] == UNSEEN {
+                    of[s.to] = r;
+                    stack.push(s.to);
+                }
+            }
+        }
+        extent.push(total);
+    }
+    Regions { of, extent }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::space::GridSpace;
+
+    /// Two admissible patches: a small one near the robot with the top gain, a big one far off.
+    fn scene() -> (GridSpace, Vec<f32>, Vec<f32>) {
+        let g = GridSpace::from_ascii(
+            &["...............", "...............", "..............."],
+            1.0,
+            Point2::default(),
+            ".",
+            "",
+        )
+        .unwrap();
+        let mut l = vec![0.0f32; g.len()];
+        let mut gain = vec![0.2f32; g.len()];
+        l[g.id(2, 1)] = 0.9;
+        gain[g.id(2, 1)] = 0.95;
+        for i in 8..15 {
+            for j in 0..3 {
+                l[g.id(i, j)] = 0.8;
+                gain[g.id(i, j)] = 0.5 + 0.01 * i as f32;
+            }
+        }
+        (g, l, gain)
+    }
+
+    fn pick(c: Criterion) -> Result<Goal, NoGoal> {
+        let (g, l, gain) = scene();
+        let blocked = vec![false; g.len()];
+        let input = SelectInput {
+            likelihood: &l,
+            gain: &gain,
+            blocked: &blocked,
+            robot: Pose2::new(0.5, 1.5, 0.0),
+            target: Some(Point2::new(5.0, 1.5)),
+        };
+        select(&g, &input, &SelectParams { threshold: 0.5, criterion: c })
+    }
+
+    #[test]
+    fn criteria_choose_differently() {
+        let (g, ..) = scene();
+        let top = pick(Criterion::TopScore).unwrap();
+        assert_eq!(top.area, g.id(2, 1));
+        assert_eq!(top.admissible, 22);
+        let near = pick(Criterion::Nearest).unwrap();
+        assert_eq!(near.area, g.id(2, 1));
+        let big = pick(Criterion::BiggestRegion).unwrap();
+        assert_eq!(g.cell(big.area).0, 14, "best gain of the big patch");
+        assert_eq!(big.region_extent, 21.0);
+        let mix = pick(Criterion::Weighted { score: 0.0, nearness: 0.0, region: 1.0 }).unwrap();
+        assert!(g.cell(mix.area).0 >= 8);
+        // Facing the target at (5, 1.5).
+        assert!(top.pose.heading.abs() < 1e-9);
+        assert!((near.path_distance - 2.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn no_goal_says_why() {
+        let (g, l, gain) = scene();
+        let mut blocked = vec![false; g.len()];
+        let input = |b: &[bool], l: &[f32]| -> Result<Goal, NoGoal> {
+            let i = SelectInput {
+                likelihood: l,
+                gain: &gain,
+                blocked: b,
+                robot: Pose2::new(0.5, 1.5, 0.0),
+                target: None,
+            };
+            select(&g, &i, &SelectParams::default())
+        };
+        assert!(matches!(input(&blocked, &vec![0.1; g.len()]), Err(NoGoal::BelowThreshold { .. })));
+        for (a, &v) in l.iter().enumerate() {
+            blocked[a] = v >= 0.5;
+        }
+        assert!(matches!(input(&blocked, &l), Err(NoGoal::AllBlocked { candidates: 22 })));
+        let mut wall = vec![false; g.len()];
+        for j in 0..3 {
+            wall[g.id(1, j)] = true;
+        }
+        assert!(matches!(input(&wall, &l), Err(NoGoal::Unreachable { .. })));
+        let i = SelectInput {
+            likelihood: &l,
+            gain: &gain,
+            blocked: &wall,
+            robot: Pose2::new(-3.0, 0.0, 0.0),
+            target: None,
+        };
+        assert!(matches!(select(&g, &i, &SelectParams::default()), Err(NoGoal::RobotOutside { .. })));
+        let bad = SelectParams { threshold: f32::NAN, ..Default::default() };
+        assert!(matches!(select(&g, &i, &bad), Err(NoGoal::Invalid(_))));
+    }
+}

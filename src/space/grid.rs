@@ -1,0 +1,594 @@
+//! Occupancy grid backend, in the ROS `map_server` conventions.
+//!
+//! Cell `(i, j)` (column `i`, row `j`, row 0 at the *bottom*) has id `j · width + i` and centre
+//! `origin + ((i + 0.5)·res, (j + 0.5)·res)`: `origin` is the lower-left corner of cell (0, 0).
+//! Moves are 8-connected, orthogonal steps cost `res`, diagonal ones `√2·res`, and a diagonal
+//! step is allowed only when both orthogonal cells it passes are traversable (no corner
+//! cutting), as in the MovingAI benchmarks.
+
+use super::{AreaId, LETHAL, Space, SpaceError, Step};
+use crate::geom::Point2;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::SQRT_2;
+
+/// State of one cell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Occupancy {
+    /// Known free.
+    Free,
+    /// Known occupied (an obstacle).
+    Occupied,
+    /// Never observed.
+    Unknown,
+}
+
+/// How unknown cells are treated.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub enum UnknownPolicy {
+    /// Unknown is an obstacle: not traversable, lethal cost (the default, and nav2's
+    /// behaviour with `allow_unknown: false`).
+    #[default]
+    Lethal,
+    /// Unknown is free space.
+    Free,
+    /// Unknown is traversable at this normalised cost in [0, 1).
+    Cost(f32),
+}
+
+/// An occupancy grid.
+#[derive(Debug, Clone)]
+pub struct GridSpace {
+    width: usize,
+    height: usize,
+    resolution: f64,
+    origin: Point2,
+    cells: Vec<Occupancy>,
+    passable: Vec<bool>,
+    unknown: UnknownPolicy,
+    labels: Vec<u16>,
+    label_names: Vec<String>,
+}
+
+impl GridSpace {
+    /// A grid of `width × height` cells (row-major, row 0 at the bottom), `resolution` metres
+    /// per cell, lower-left corner at `origin`.
+    pub fn new(
+        width: usize,
+        height: usize,
+        resolution: f64,
+        origin: Point2,
+        cells: Vec<Occupancy>,
+        unknown: UnknownPolicy,
+    ) -> Result<Self, SpaceError> {
+        if !(resolution.is_finite() && resolution > 0.0) {
+            return Err(SpaceError::BadResolution(resolution));
+        }
+        super::finite(|| "grid origin x".into(), origin.x)?;
+        super::finite(|| "grid origin y".into(), origin.y)?;
+        if width == 0 || height == 0 {
+            return Err(SpaceError::Empty("grid"));
+        }
+        let expected = width.checked_mul(height).ok_or(SpaceError::BadGridSize {
+            width,
+            height,
+            expected: usize::MAX,
+            got: cells.len(),
+        })?;
+        if cells.len() != expected {
+            return Err(SpaceError::BadGridSize { width, height, expected, got: cells.len() });
+        }
+        if let UnknownPolicy::Cost(c) = unknown
+            && !(0.0..1.0).contains(&c)
+        {
+            return Err(SpaceError::OutOfRange {
+                what: "unknown-space cost".into(),
+                expected: "in [0, 1)",
+                value: c as f64,
+            });
+        }
+        let passable = cells.iter().map(|&c| traversable(c, unknown)).collect();
+        Ok(Self {
+            width,
+            height,
+            resolution,
+            origin,
+            cells,
+            passable,
+            unknown,
+            labels: vec![0; expected],
+            label_names: Vec::new(),
+        })
+    }
+
+    /// A grid from text rows, top row first (as a picture reads): `free` characters are free,
+    /// `unknown` characters unknown, every other character occupied.
+    pub fn from_ascii(
+        rows: &[&str],
+        resolution: f64,
+        origin: Point2,
+        free: &str,
+        unknown: &str,
+    ) -> Result<Self, SpaceError> {
+        let height = rows.len();
+        let width = rows.first().map_or(0, |r| r.chars().count());
+        let mut cells = vec![Occupancy::Occupied; width * height];
+        for (r, row) in rows.iter().enumerate() {
+            let n = row.chars().count();
+            if n != width {
+                return Err(SpaceError::BadGridSize {
+                    width,
+                    height,
+                    expected: width * height,
+                    got: (width * r) + n,
+                });
+            }
+            let j = height - 1 - r;
+            for (i, ch) in row.chars().enumerate() {
+                cells[j * width + i] = if free.contains(ch) {
+                    Occupancy::Free
+                } else if unknown.contains(ch) {
+                    Occupancy::Unknown
+                } else {
+                    Occupancy::Occupied
+                };
+            }
+        }
+        Self::new(width, height, resolution, origin, cells, UnknownPolicy::default())
+    }
+
+    /// Width in cells.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+    /// Height in cells.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+    /// Metres per cell.
+    pub fn resolution(&self) -> f64 {
+        self.resolution
+    }
+    /// Lower-left corner of cell (0, 0).
+    pub fn origin(&self) -> Point2 {
+        self.origin
+    }
+    /// The cells, row-major from the bottom row.
+    pub fn cells(&self) -> &[Occupancy] {
+        &self.cells
+    }
+    /// The policy for unknown cells.
+    pub fn unknown_policy(&self) -> UnknownPolicy {
+        self.unknown
+    }
+    /// Id of cell (column `i`, row `j`).
+    pub fn id(&self, i: usize, j: usize) -> AreaId {
+        j * self.width + i
+    }
+    /// (column, row) of a cell id.
+    pub fn cell(&self, a: AreaId) -> (usize, usize) {
+        (a % self.width, a / self.width)
+    }
+    /// Whether the robot's centre may stand in the cell (ignores inflation).
+    pub fn passable(&self, a: AreaId) -> bool {
+        self.passable[a]
+    }
+    /// The (column, row) holding `p`, if it lies on the map.
+    pub fn cell_of(&self, p: Point2) -> Option<(usize, usize)> {
+        let fx = (p.x - self.origin.x) / self.resolution;
+        let fy = (p.y - self.origin.y) / self.resolution;
+        if !(fx >= 0.0 && fy >= 0.0) {
+            return None;
+        }
+        let (i, j) = (fx as usize, fy as usize);
+        (i < self.width && j < self.height).then_some((i, j))
+    }
+
+    /// Gives every cell whose centre lies inside `polygon` the semantic label `label`.
+    pub fn label_polygon(&mut self, polygon: &[Point2], label: &str) -> Result<(), SpaceError> {
+        super::check_polygon(&format!("label '{label}'"), polygon)?;
+        let code = match self.label_names.iter().position(|l| l == label) {
+            Some(k) => k + 1,
+            None => {
+                self.label_names.push(label.to_string());
+                self.label_names.len()
+            }
+        };
+        let code = u16::try_from(code).map_err(|_| SpaceError::OutOfRange {
+            what: "number of grid labels".into(),
+            expected: "at most 65535",
+            value: code as f64,
+        })?;
+        for a in 0..self.len() {
+            if crate::geom::point_in_polygon(self.centre(a), polygon) {
+                self.labels[a] = code;
+            }
+        }
+        Ok(())
+    }
+
+    /// Squared Euclidean distance, in cells², from every cell to the nearest untraversable
+    /// cell (Felzenszwalb–Huttenlocher exact distance transform, O(cells)). Cells off the map
+    /// do not count as obstacles. `f64::INFINITY` everywhere when there is no obstacle.
+    pub fn squared_distance_transform(&self) -> Vec<f64> {
+        let (w, h) = (self.width, self.height);
+        let mut d: Vec<f64> = self.passable.iter().map(|&p| if p { f64::INFINITY } else { 0.0 }).collect();
+        let n = w.max(h);
+        let mut f = vec![0.0; n];
+        let mut out = vec![0.0; n];
+        let mut v = vec![0usize; n];
+        let mut z = vec![0.0; n + 1];
+        for i in 0..w {
+            for j in 0..h {
+                f[j] = d[j * w + i];
+            }
+            edt_1d(&f[..h], &mut out[..h], &mut v, &mut z);
+            for j in 0..h {
+                d[j * w + i] = out[j];
+            }
+        }
+        for j in 0..h {
+            let row = &mut d[j * w..(j + 1) * w];
+            f[..w].copy_from_slice(row);
+            edt_1d(&f[..w], &mut out[..w], &mut v, &mut z);
+            row.copy_from_slice(&out[..w]);
+        }
+        d
+    }
+
+    /// Octile distance between two cells, metres.
+    fn octile(&self, a: AreaId, b: AreaId) -> f64 {
+        let (ax, ay) = self.cell(a);
+        let (bx, by) = self.cell(b);
+        let dx = ax.abs_diff(bx) as f64;
+        let dy = ay.abs_diff(by) as f64;
+        let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
+        ((hi - lo) + SQRT_2 * lo) * self.resolution
+    }
+}
+
+fn traversable(c: Occupancy, policy: UnknownPolicy) -> bool {
+    match c {
+        Occupancy::Free => true,
+        Occupancy::Occupied => false,
+        Occupancy::Unknown => !matches!(policy, UnknownPolicy::Lethal),
+    }
+}
+
+/// 1-D squared distance transform of the sampled function `f` (lower envelope of parabolas).
+fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
+    let n = f.len();
+    // Skip leading cells at +∞: they carry no parabola.
+    let Some(first) = f.iter().position(|x| x.is_finite()) else {
+        d.fill(f64::INFINITY);
+        return;
+    };
+    let mut k = 0usize;
+    v[0] = first;
+    z[0] = f64::NEG_INFINITY;
+    z[1] = f64::INFINITY;
+    for q in first + 1..n {
+        if !f[q].is_finite() {
+            continue;
+        }
+        let qf = q as f64;
+        loop {
+            let p = v[k] as f64;
+            let s = ((f[q] + qf * qf) - (f[v[k]] + p * p)) / (2.0 * (qf - p));
+            if s <= z[k] {
+                if k == 0 {
+                    v[0] = q;
+                    z[1] = f64::INFINITY;
+                    break;
+                }
+                k -= 1;
+            } else {
+                k += 1;
+                v[k] = q;
+                z[k] = s;
+                z[k + 1] = f64::INFINITY;
+                break;
+            }
+        }
+    }
+    k = 0;
+    for (q, dq) in d.iter_mut().enumerate() {
+        let qf = q as f64;
+        while z[k + 1] < qf {
+            k += 1;
+        }
+        let p = v[k] as f64;
+        *dq = (qf - p) * (qf - p) + f[v[k]];
+    }
+}
+
+impl Space for GridSpace {
+    fn len(&self) -> usize {
+        self.cells.len()
+    }
+
+    fn centre(&self, a: AreaId) -> Point2 {
+        let (i, j) = self.cell(a);
+        Point2::new(
+            self.origin.x + (i as f64 + 0.5) * self.resolution,
+            self.origin.y + (j as f64 + 0.5) * self.resolution,
+        )
+    }
+
+    fn extent(&self, _a: AreaId) -> f64 {
+        self.resolution * self.resolution
+    }
+
+    fn label(&self, a: AreaId) -> Option<&str> {
+        let k = self.labels[a] as usize;
+        (k > 0).then(|| self.label_names[k - 1].as_str())
+    }
+
+    fn static_cost(&self, a: AreaId) -> f32 {
+        match (self.cells[a], self.unknown) {
+            (Occupancy::Free, _) | (Occupancy::Unknown, UnknownPolicy::Free) => 0.0,
+            (Occupancy::Unknown, UnknownPolicy::Cost(c)) => c,
+            _ => LETHAL,
+        }
+    }
+
+    #[inline]
+    fn neighbours(&self, a: AreaId, out: &mut Vec<Step>) {
+        out.clear();
+        let w = self.width;
+        let (i, j) = (a % w, a / w);
+        let p = &self.passable;
+        let res = self.resolution;
+        let diag = res * SQRT_2;
+        let left = i > 0 && p[a - 1];
+        let right = i + 1 < w && p[a + 1];
+        let down = j > 0 && p[a - w];
+        let up = j + 1 < self.height && p[a + w];
+        let mut push = |to: AreaId, length: f64| out.push(Step { to, length, cost: 0.0 });
+        if left {
+            push(a - 1, res);
+        }
+        if right {
+            push(a + 1, res);
+        }
+        if down {
+            push(a - w, res);
+        }
+        if up {
+            push(a + w, res);
+        }
+        if left && down && p[a - w - 1] {
+            push(a - w - 1, diag);
+        }
+        if right && down && p[a - w + 1] {
+            push(a - w + 1, diag);
+        }
+        if left && up && p[a + w - 1] {
+            push(a + w - 1, diag);
+        }
+        if right && up && p[a + w + 1] {
+            push(a + w + 1, diag);
+        }
+    }
+
+    fn locate(&self, p: Point2) -> Option<AreaId> {
+        self.cell_of(p).map(|(i, j)| self.id(i, j))
+    }
+
+    /// Amanatides–Woo traversal of every cell the segment touches; blocked by any
+    /// untraversable cell. Off-map points are not visible.
+    fn line_of_sight(&self, from: Point2, to: Point2) -> bool {
+        let (Some((mut i, mut j)), Some((ti, tj))) = (self.cell_of(from), self.cell_of(to)) else {
+            return false;
+        };
+        let res = self.resolution;
+        let (dx, dy) = (to.x - from.x, to.y - from.y);
+        let step_i: isize = if dx > 0.0 { 1 } else { -1 };
+        let step_j: isize = if dy > 0.0 { 1 } else { -1 };
+        let gx = (from.x - self.origin.x) / res;
+        let gy = (from.y - self.origin.y) / res;
+        let t_dx = if dx != 0.0 { (res / dx).abs() } else { f64::INFINITY };
+        let t_dy = if dy != 0.0 { (res / dy).abs() } else { f64::INFINITY };
+        let next_x = if dx > 0.0 { (i as f64 + 1.0 - gx) * res } else { (gx - i as f64) * res };
+        let next_y = if dy > 0.0 { (j as f64 + 1.0 - gy) * res } else { (gy - j as f64) * res };
+        let mut t_max_x = if dx != 0.0 { next_x / dx.abs() } else { f64::INFINITY };
+        let mut t_max_y = if dy != 0.0 { next_y / dy.abs() } else { f64::INFINITY };
+        let max_steps = self.width + self.height + 2;
+        for _ in 0..max_steps {
+            if !self.passable[self.id(i, j)] {
+                return false;
+            }
+            if i == ti && j == tj {
+                return true;
+            }
+            let tie = (t_max_x - t_max_y).abs() <= 1e-9 * t_max_x.abs().max(t_max_y.abs()).max(1e-300);
+            if tie && t_max_x.is_finite() && t_max_y.is_finite() {
+                // Exactly through a corner: both cells beside it must be free (symmetric, and
+                // consistent with the no-corner-cutting rule of the moves).
+                let (ni, nj) = (i.wrapping_add_signed(step_i), j.wrapping_add_signed(step_j));
+                if ni >= self.width || nj >= self.height {
+                    return false;
+                }
+                if !self.passable[self.id(ni, j)] || !self.passable[self.id(i, nj)] {
+                    return false;
+                }
+                t_max_x += t_dx;
+                t_max_y += t_dy;
+                i = ni;
+                j = nj;
+            } else if t_max_x < t_max_y {
+                t_max_x += t_dx;
+                i = i.wrapping_add_signed(step_i);
+            } else {
+                t_max_y += t_dy;
+                j = j.wrapping_add_signed(step_j);
+            }
+            if i >= self.width || j >= self.height {
+                return false;
+            }
+        }
+        false
+    }
+
+    fn kind(&self) -> &'static str {
+        "grid"
+    }
+
+    fn heuristic(&self, a: AreaId, b: AreaId) -> f64 {
+        self.octile(a, b)
+    }
+
+    fn areas_within(&self, centre: Point2, radius: f64, out: &mut Vec<AreaId>) {
+        out.clear();
+        if radius.is_nan() || radius < 0.0 {
+            return;
+        }
+        let res = self.resolution;
+        let lo_i = ((centre.x - radius - self.origin.x) / res).floor().max(0.0) as usize;
+        let lo_j = ((centre.y - radius - self.origin.y) / res).floor().max(0.0) as usize;
+        let hi_i = ((centre.x + radius - self.origin.x) / res).ceil();
+        let hi_j = ((centre.y + radius - self.origin.y) / res).ceil();
+        if hi_i < 0.0 || hi_j < 0.0 {
+            return;
+        }
+        let hi_i = (hi_i as usize).min(self.width);
+        let hi_j = (hi_j as usize).min(self.height);
+        let r2 = radius * radius;
+        for j in lo_j..hi_j {
+            let cy = self.origin.y + (j as f64 + 0.5) * res - centre.y;
+            for i in lo_i..hi_i {
+                let cx = self.origin.x + (i as f64 + 0.5) * res - centre.x;
+                if cx * cx + cy * cy <= r2 {
+                    out.push(j * self.width + i);
+                }
+            }
+        }
+    }
+
+    fn obstacle_distance(&self) -> Option<Vec<f64>> {
+        let res = self.resolution;
+        Some(self.squared_distance_transform().into_iter().map(|d2| d2.sqrt() * res).collect())
+    }
+
+    fn bounds(&self) -> (Point2, Point2) {
+        let res = self.resolution;
+        (
+            self.origin,
+            Point2::new(self.origin.x + self.width as f64 * res, self.origin.y + self.height as f64 * res),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid(rows: &[&str]) -> GridSpace {
+        GridSpace::from_ascii(rows, 0.5, Point2::new(-1.0, -2.0), ".", "?").unwrap()
+    }
+
+    #[test]
+    fn ros_conventions_for_centres_and_rows() {
+        let g = grid(&["#..", "..."]);
+        // Top text row is the top of the map: cell (0, 1) is the '#'.
+        assert!(!g.passable(g.id(0, 1)));
+        assert!(g.passable(g.id(0, 0)));
+        let c = g.centre(g.id(2, 1));
+        assert_eq!((c.x, c.y), (-1.0 + 2.5 * 0.5, -2.0 + 1.5 * 0.5));
+        assert_eq!(g.locate(c), Some(g.id(2, 1)));
+        assert_eq!(g.locate(Point2::new(-1.01, -1.0)), None);
+        assert_eq!(g.locate(Point2::new(0.6, -1.0)), None);
+    }
+
+    #[test]
+    fn no_corner_cutting() {
+        // From the bottom-left cell the diagonal to (1,1) passes the wall at (1,0).
+        let g = grid(&["..", ".#"]);
+        let mut out = Vec::new();
+        g.neighbours(g.id(0, 0), &mut out);
+        let to: Vec<_> = out.iter().map(|s| s.to).collect();
+        assert_eq!(to, vec![g.id(0, 1)]);
+        let g = grid(&["..", ".."]);
+        g.neighbours(g.id(0, 0), &mut out);
+        assert_eq!(out.len(), 3);
+        assert!(out.iter().any(|s| s.to == g.id(1, 1) && (s.length - 0.5 * SQRT_2).abs() < 1e-12));
+    }
+
+    #[test]
+    fn bad_parameters_are_errors() {
+        let cells = vec![Occupancy::Free; 4];
+        for res in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let e = GridSpace::new(2, 2, res, Point2::default(), cells.clone(), UnknownPolicy::Lethal);
+            assert!(matches!(e, Err(SpaceError::BadResolution(_))));
+        }
+        let e = GridSpace::new(3, 2, 1.0, Point2::default(), cells.clone(), UnknownPolicy::Lethal);
+        assert!(matches!(e, Err(SpaceError::BadGridSize { expected: 6, got: 4, .. })));
+        let e = GridSpace::new(2, 2, 1.0, Point2::new(f64::NAN, 0.0), cells, UnknownPolicy::Lethal);
+        assert!(matches!(e, Err(SpaceError::NotFinite { .. })));
+    }
+
+    #[test]
+    fn line_of_sight_blocked_by_walls() {
+        let g = grid(&[".....", "..#..", "....."]);
+        let a = g.centre(g.id(0, 1));
+        let b = g.centre(g.id(4, 1));
+        assert!(!g.line_of_sight(a, b));
+        assert!(g.line_of_sight(g.centre(g.id(0, 0)), g.centre(g.id(4, 0))));
+        assert!(g.line_of_sight(b, b));
+    }
+
+    #[test]
+    fn line_of_sight_is_symmetric_through_corners() {
+        // The 45° segment from (0,0) to (2,2) passes the corner shared by (1,0) and (0,1).
+        let g = grid(&["...", "#..", "..."]);
+        let (a, b) = (g.centre(g.id(0, 0)), g.centre(g.id(2, 2)));
+        assert_eq!(g.line_of_sight(a, b), g.line_of_sight(b, a));
+        let c = g.centre(g.id(1, 1));
+        assert!(!g.line_of_sight(g.centre(g.id(0, 2)), c), "corner next to a wall");
+        assert!(!g.line_of_sight(c, g.centre(g.id(0, 2))));
+        assert!(g.line_of_sight(c, g.centre(g.id(2, 0))));
+    }
+
+    #[test]
+    fn distance_transform_matches_brute_force() {
+        let g = grid(&["#.......", "........", "...#....", "........", ".......#"]);
+        let d = g.squared_distance_transform();
+        let obstacles: Vec<_> = (0..g.len()).filter(|&a| !g.passable(a)).collect();
+        for (a, &da) in d.iter().enumerate() {
+            let (ai, aj) = g.cell(a);
+            let brute = obstacles
+                .iter()
+                .map(|&o| {
+                    let (oi, oj) = g.cell(o);
+                    let (dx, dy) = (ai as f64 - oi as f64, aj as f64 - oj as f64);
+                    dx * dx + dy * dy
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(da, brute, "cell {a}");
+        }
+    }
+
+    #[test]
+    fn areas_within_matches_scan() {
+        let g = grid(&["........", "........", "........", "........"]);
+        let mut fast = Vec::new();
+        g.areas_within(Point2::new(0.3, -1.1), 0.9, &mut fast);
+        let slow: Vec<_> =
+            (0..g.len()).filter(|&a| g.centre(a).dist(Point2::new(0.3, -1.1)) <= 0.9).collect();
+        assert_eq!(fast, slow);
+        assert!(!fast.is_empty());
+    }
+
+    #[test]
+    fn labels_from_polygons() {
+        let mut g = grid(&["....", "...."]);
+        let poly = [
+            Point2::new(-1.0, -2.0),
+            Point2::new(0.0, -2.0),
+            Point2::new(0.0, -1.0),
+            Point2::new(-1.0, -1.0),
+        ];
+        g.label_polygon(&poly, "kitchen").unwrap();
+        assert_eq!(g.label(g.id(0, 0)), Some("kitchen"));
+        assert_eq!(g.label(g.id(3, 0)), None);
+    }
+}

@@ -1,0 +1,216 @@
+//! The e-module: the world state s_E(t) and the tasks τ(t).
+//!
+//! A [`WorldState`] holds the time t and the entities (people, robots, objects) with their
+//! poses, velocities and tags; [`Task`]s name the entity they are about by id. Build one with
+//! [`WorldState::new`], which checks every number and every reference.
+
+use crate::geom::{Point2, Pose2};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+
+/// What an entity is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum EntityKind {
+    /// A person.
+    Person,
+    /// A robot (possibly the one using the map).
+    Robot,
+    /// Anything else: furniture, a parcel, a charging dock.
+    Object,
+}
+
+/// Something in the world with a pose.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Entity {
+    /// Unique id, referenced by tasks.
+    pub id: String,
+    /// Person, robot or object.
+    pub kind: EntityKind,
+    /// Pose in the map frame.
+    pub pose: Pose2,
+    /// Velocity in the map frame, m/s.
+    #[serde(default)]
+    pub velocity: Point2,
+    /// Free tags ("staff", "wheelchair").
+    #[serde(default)]
+    pub tags: Vec<String>,
+}
+
+impl Entity {
+    /// An entity at rest with no tags.
+    pub fn new(id: impl Into<String>, kind: EntityKind, pose: Pose2) -> Self {
+        Self { id: id.into(), kind, pose, velocity: Point2::default(), tags: Vec::new() }
+    }
+    /// The same entity moving at `velocity`.
+    pub fn moving(mut self, velocity: Point2) -> Self {
+        self.velocity = velocity;
+        self
+    }
+    /// Speed, m/s.
+    pub fn speed(&self) -> f64 {
+        self.velocity.norm()
+    }
+    /// Direction of motion when moving faster than 1 cm/s, else the heading.
+    pub fn motion_heading(&self) -> f64 {
+        if self.speed() > 0.01 { self.velocity.y.atan2(self.velocity.x) } else { self.pose.heading }
+    }
+}
+
+/// What the robot is asked to do about an entity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum TaskKind {
+    /// Stay with the target as it moves (behind it, at a comfortable distance).
+    Follow,
+    /// Go to the target and stop in front of it.
+    Approach,
+    /// Keep away from the target.
+    Avoid,
+}
+
+/// A task τ: a kind and the entity it is about.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Task {
+    /// Follow, approach, avoid.
+    pub kind: TaskKind,
+    /// Id of the entity the task is about.
+    pub target: String,
+}
+
+impl Task {
+    /// A task about entity `target`.
+    pub fn new(kind: TaskKind, target: impl Into<String>) -> Self {
+        Self { kind, target: target.into() }
+    }
+}
+
+/// Errors in a world state.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StateError {
+    /// A pose or velocity with NaN or infinity.
+    #[error("entity '{id}': {what} must be finite")]
+    NotFinite {
+        /// The entity.
+        id: String,
+        /// "pose" or "velocity".
+        what: &'static str,
+    },
+    /// Two entities with one id.
+    #[error("two entities have the id '{0}'")]
+    DuplicateId(String),
+    /// A task naming an entity that is not in the state.
+    #[error("task {index} ({kind:?}) names unknown entity '{target}'")]
+    UnknownEntity {
+        /// Position of the task in the list.
+        index: usize,
+        /// Its kind.
+        kind: TaskKind,
+        /// The id that was not found.
+        target: String,
+    },
+    /// A time that is NaN or infinite.
+    #[error("time must be finite, got {0}")]
+    BadTime(f64),
+}
+
+/// The world state s_E(t): the entities at time t, and the tasks τ(t).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct WorldState {
+    time: f64,
+    entities: Vec<Entity>,
+    tasks: Vec<Task>,
+    index: HashMap<String, usize>,
+}
+
+impl WorldState {
+    /// A checked state: finite time, poses and velocities, unique ids, tasks that name
+    /// existing entities.
+    pub fn new(time: f64, entities: Vec<Entity>, tasks: Vec<Task>) -> Result<Self, StateError> {
+        if !time.is_finite() {
+            return Err(StateError::BadTime(time));
+        }
+        let mut index = HashMap::new();
+        for (i, e) in entities.iter().enumerate() {
+            if !e.pose.is_finite() {
+                return Err(StateError::NotFinite { id: e.id.clone(), what: "pose" });
+            }
+            if !e.velocity.is_finite() {
+                return Err(StateError::NotFinite { id: e.id.clone(), what: "velocity" });
+            }
+            if index.insert(e.id.clone(), i).is_some() {
+                return Err(StateError::DuplicateId(e.id.clone()));
+            }
+        }
+        for (i, t) in tasks.iter().enumerate() {
+            if !index.contains_key(&t.target) {
+                return Err(StateError::UnknownEntity { index: i, kind: t.kind, target: t.target.clone() });
+            }
+        }
+        Ok(Self { time, entities, tasks, index })
+    }
+
+    /// The time t, seconds.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// All entities.
+    pub fn entities(&self) -> &[Entity] {
+        &self.entities
+    }
+    /// The tasks τ(t).
+    pub fn tasks(&self) -> &[Task] {
+        &self.tasks
+    }
+    /// The entity with this id.
+    pub fn entity(&self, id: &str) -> Option<&Entity> {
+        self.index.get(id).map(|&i| &self.entities[i])
+    }
+    /// Entities of one kind.
+    pub fn of_kind(&self, kind: EntityKind) -> impl Iterator<Item = &Entity> {
+        self.entities.iter().filter(move |e| e.kind == kind)
+    }
+    /// Moves entity `id` to a new pose and velocity at time `t` (the state at the next tick).
+    pub fn update(&mut self, t: f64, id: &str, pose: Pose2, velocity: Point2) -> Result<(), StateError> {
+        if !t.is_finite() {
+            return Err(StateError::BadTime(t));
+        }
+        let i = *self.index.get(id).ok_or_else(|| StateError::UnknownEntity {
+            index: usize::MAX,
+            kind: TaskKind::Follow,
+            target: id.to_string(),
+        })?;
+        if !pose.is_finite() || !velocity.is_finite() {
+            return Err(StateError::NotFinite { id: id.into(), what: "pose" });
+        }
+        self.time = t;
+        self.entities[i].pose = pose;
+        self.entities[i].velocity = velocity;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn references_and_numbers_are_checked() {
+        let p = Entity::new("alice", EntityKind::Person, Pose2::new(1.0, 2.0, 0.0));
+        let ok = WorldState::new(0.0, vec![p.clone()], vec![Task::new(TaskKind::Follow, "alice")]);
+        assert_eq!(ok.unwrap().entity("alice").map(|e| e.pose.x), Some(1.0));
+        let e = WorldState::new(0.0, vec![p.clone()], vec![Task::new(TaskKind::Follow, "bob")]);
+        assert!(matches!(e, Err(StateError::UnknownEntity { ref target, .. }) if target == "bob"));
+        let mut nan = p.clone();
+        nan.pose.heading = f64::NAN;
+        assert!(matches!(WorldState::new(0.0, vec![nan], vec![]), Err(StateError::NotFinite { .. })));
+        let e = WorldState::new(0.0, vec![p.clone(), p], vec![]);
+        assert!(matches!(e, Err(StateError::DuplicateId(_))));
+    }
+
+    #[test]
+    fn motion_heading_uses_velocity_when_moving() {
+        let e = Entity::new("a", EntityKind::Person, Pose2::new(0.0, 0.0, 1.0));
+        assert_eq!(e.motion_heading(), 1.0);
+        let e = e.moving(Point2::new(0.0, -1.0));
+        assert!((e.motion_heading() + std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,15 @@
+//! Integration tests, compiled as one binary. Tests that read `../shared/data` are
+//! `#[ignore]`d (a fresh clone has no such folder); `.ci/run` runs them with `--ignored`.
+
+mod equivalence;
+mod movingai;
+mod scenes;
+
+use std::path::PathBuf;
+
+/// The shared data folder: `$STAM_SHARED_DATA`, else `../shared/data` beside the crate.
+pub fn shared_data() -> PathBuf {
+    std::env::var_os("STAM_SHARED_DATA")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data"))
+}
