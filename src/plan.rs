@@ -15,8 +15,6 @@
 //! counter, so a query touches only the areas it visits.
 
 use crate::space::{AreaId, Space, Step};
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 
 /// What to plan.
 #[derive(Debug, Clone, Copy)]
@@ -94,28 +92,68 @@ pub enum PlanError {
     TooLarge(usize),
 }
 
-#[derive(Clone, Copy)]
-struct Entry {
-    f: f64,
-    g: f64,
-    area: u32,
+/// A monotone radix heap over non-negative `f64` keys (Ahuja, Mehlhorn, Orlin, Tarjan 1990).
+///
+/// A* and Dijkstra with consistent heuristics pop keys in non-decreasing order, which is all a
+/// radix heap needs: pushes are O(1) and a pop moves each entry down at most 64 buckets over its
+/// life. Non-negative IEEE-754 doubles order like their bit patterns, so the key is `f.to_bits()`.
+/// A key a rounding error below the last one popped is raised to it. Entries of equal key come
+/// out last-in first-out, which expands the deepest of tied nodes first.
+#[derive(Debug, Clone)]
+struct RadixHeap {
+    buckets: Vec<Vec<(u64, u32)>>,
+    last: u64,
+    len: usize,
 }
 
-impl PartialEq for Entry {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
+impl Default for RadixHeap {
+    fn default() -> Self {
+        Self { buckets: vec![Vec::new(); 65], last: 0, len: 0 }
     }
 }
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
+
+impl RadixHeap {
+    fn clear(&mut self) {
+        for b in &mut self.buckets {
+            b.clear();
+        }
+        self.last = 0;
+        self.len = 0;
     }
-}
-impl Ord for Entry {
-    /// The max-heap pops the smallest f, and among equal f the largest g (deepest first).
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.f.total_cmp(&self.f).then_with(|| self.g.total_cmp(&o.g))
+
+    #[inline]
+    fn bucket(&self, key: u64) -> usize {
+        (64 - (key ^ self.last).leading_zeros()) as usize
+    }
+
+    #[inline]
+    fn push(&mut self, f: f64, area: u32) {
+        let key = f.max(0.0).to_bits().max(self.last);
+        let b = self.bucket(key);
+        self.buckets[b].push((key, area));
+        self.len += 1;
+    }
+
+    #[inline]
+    fn pop(&mut self) -> Option<u32> {
+        if self.len == 0 {
+            return None;
+        }
+        if self.buckets[0].is_empty() {
+            let i = self.buckets.iter().position(|b| !b.is_empty())?;
+            let moved = std::mem::take(&mut self.buckets[i]);
+            self.last = moved.iter().map(|e| e.0).min()?;
+            for &(k, a) in &moved {
+                let b = self.bucket(k);
+                self.buckets[b].push((k, a));
+            }
+            // Keep the emptied bucket's allocation.
+            let mut moved = moved;
+            moved.clear();
+            self.buckets[i] = moved;
+        }
+        self.len -= 1;
+        self.buckets[0].pop().map(|e| e.1)
     }
 }
 
@@ -129,14 +167,8 @@ pub struct AStar {
     /// 2·generation when the area's g is valid this query, +1 once it is closed.
     stamp: Vec<u32>,
     generation: u32,
-    heap: BinaryHeap<Entry>,
+    heap: RadixHeap,
     steps: Vec<Step>,
-}
-
-impl std::fmt::Debug for Entry {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "({} f={} g={})", self.area, self.f, self.g)
-    }
 }
 
 impl AStar {
@@ -186,15 +218,16 @@ impl AStar {
         self.g[req.start] = 0.0;
         self.parent[req.start] = NONE;
         self.stamp[req.start] = open;
-        self.heap.push(Entry { f: space.heuristic(req.start, goal), g: 0.0, area: req.start as u32 });
+        self.heap.push(space.heuristic(req.start, goal), req.start as u32);
         let mut steps = std::mem::take(&mut self.steps);
         let mut expanded = 0;
         let mut found = false;
-        while let Some(Entry { g, area, .. }) = self.heap.pop() {
+        while let Some(area) = self.heap.pop() {
             let a = area as usize;
-            if self.stamp[a] != open || g > self.g[a] {
-                continue; // closed already, or a stale entry
+            if self.stamp[a] != open {
+                continue; // closed already: a stale entry
             }
+            let g = self.g[a];
             self.stamp[a] = open + 1;
             expanded += 1;
             if a == goal {
@@ -219,7 +252,7 @@ impl AStar {
                 self.g[b] = nb;
                 self.parent[b] = area;
                 self.stamp[b] = open;
-                self.heap.push(Entry { f: nb + space.heuristic(b, goal), g: nb, area: b as u32 });
+                self.heap.push(nb + space.heuristic(b, goal), b as u32);
             }
         }
         self.steps = steps;
@@ -252,13 +285,14 @@ impl AStar {
         let mut dist = vec![f64::INFINITY; n];
         self.g[start] = 0.0;
         self.stamp[start] = open;
-        self.heap.push(Entry { f: 0.0, g: 0.0, area: start as u32 });
+        self.heap.push(0.0, start as u32);
         let mut steps = std::mem::take(&mut self.steps);
-        while let Some(Entry { g, area, .. }) = self.heap.pop() {
+        while let Some(area) = self.heap.pop() {
             let a = area as usize;
-            if self.stamp[a] != open || g > self.g[a] {
+            if self.stamp[a] != open {
                 continue;
             }
+            let g = self.g[a];
             self.stamp[a] = open + 1;
             dist[a] = g;
             space.neighbours(a, &mut steps);
@@ -273,7 +307,7 @@ impl AStar {
                 }
                 self.g[b] = nb;
                 self.stamp[b] = open;
-                self.heap.push(Entry { f: nb, g: nb, area: b as u32 });
+                self.heap.push(nb, b as u32);
             }
         }
         self.steps = steps;
@@ -358,6 +392,25 @@ mod tests {
         assert!(matches!(p.plan(&g, &PlanRequest::shortest(s, 99)), Err(PlanError::BadArea { .. })));
         let req = PlanRequest { gain_weight: -1.0, ..PlanRequest::shortest(s, t) };
         assert!(matches!(p.plan(&g, &req), Err(PlanError::BadWeight(_))));
+    }
+
+    #[test]
+    fn radix_heap_pops_in_key_order() {
+        let mut h = RadixHeap::default();
+        let keys = [5.0, 1.5, 1.5, 3.25, 0.0, 1e9, 2.0];
+        for (i, &k) in keys.iter().enumerate() {
+            h.push(k, i as u32);
+        }
+        let key = |a: u32| if a == 99 { 2.5 } else { keys[a as usize] };
+        let mut out = Vec::new();
+        while let Some(a) = h.pop() {
+            out.push(key(a));
+            if key(a) == 2.0 {
+                h.push(2.5, 99); // monotone pushes while popping
+            }
+        }
+        assert_eq!(out, vec![0.0, 1.5, 1.5, 2.0, 2.5, 3.25, 5.0, 1e9]);
+        assert!(h.pop().is_none());
     }
 
     #[test]

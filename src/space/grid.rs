@@ -47,6 +47,8 @@ pub struct GridSpace {
     unknown: UnknownPolicy,
     labels: Vec<u16>,
     label_names: Vec<String>,
+    /// 1 / width, so that a cell id splits into (column, row) without an integer division.
+    inv_width: f64,
 }
 
 impl GridSpace {
@@ -97,6 +99,7 @@ impl GridSpace {
             unknown,
             labels: vec![0; expected],
             label_names: Vec::new(),
+            inv_width: 1.0 / width as f64,
         })
     }
 
@@ -165,8 +168,18 @@ impl GridSpace {
         j * self.width + i
     }
     /// (column, row) of a cell id.
+    #[inline]
     pub fn cell(&self, a: AreaId) -> (usize, usize) {
-        (a % self.width, a / self.width)
+        // The float quotient is within one of the true one; correct it. Integer division by a
+        // run-time width costs tens of cycles, and A* splits ids several times an expansion.
+        let w = self.width;
+        let mut j = (a as f64 * self.inv_width) as usize;
+        if j * w > a {
+            j -= 1;
+        } else if (j + 1) * w <= a {
+            j += 1;
+        }
+        (a - j * w, j)
     }
     /// Whether the robot's centre may stand in the cell (ignores inflation).
     pub fn passable(&self, a: AreaId) -> bool {
@@ -236,6 +249,7 @@ impl GridSpace {
     }
 
     /// Octile distance between two cells, metres.
+    #[inline]
     fn octile(&self, a: AreaId, b: AreaId) -> f64 {
         let (ax, ay) = self.cell(a);
         let (bx, by) = self.cell(b);
@@ -335,7 +349,7 @@ impl Space for GridSpace {
     fn neighbours(&self, a: AreaId, out: &mut Vec<Step>) {
         out.clear();
         let w = self.width;
-        let (i, j) = (a % w, a / w);
+        let (i, j) = self.cell(a);
         let p = &self.passable;
         let res = self.resolution;
         let diag = res * SQRT_2;
@@ -497,6 +511,18 @@ mod tests {
         assert_eq!(g.locate(c), Some(g.id(2, 1)));
         assert_eq!(g.locate(Point2::new(-1.01, -1.0)), None);
         assert_eq!(g.locate(Point2::new(0.6, -1.0)), None);
+    }
+
+    #[test]
+    fn cell_ids_split_exactly() {
+        for w in [1usize, 3, 7, 49, 512, 1000, 4097] {
+            let rows: Vec<String> = (0..5).map(|_| ".".repeat(w)).collect();
+            let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
+            let g = GridSpace::from_ascii(&refs, 1.0, Point2::default(), ".", "").unwrap();
+            for a in 0..g.len() {
+                assert_eq!(g.cell(a), (a % w, a / w), "width {w}, id {a}");
+            }
+        }
     }
 
     #[test]
