@@ -80,3 +80,8 @@ pub mod prelude {
     pub use crate::space::{GridSpace, RoomSpace, Space, TopoSpace};
     pub use crate::state::{Entity, EntityKind, Task, TaskKind, WorldState};
 }
+
+/// The README's Rust snippets, compiled and run as doc-tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

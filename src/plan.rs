@@ -159,13 +159,19 @@ impl RadixHeap {
 
 const NONE: u32 = u32::MAX;
 
+/// Per-area search state, kept together so a visit touches one cache line.
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    g: f64,
+    parent: u32,
+    /// 2·generation when g is valid this query, +1 once the area is closed.
+    stamp: u32,
+}
+
 /// A* (and Dijkstra) with reusable scratch space.
 #[derive(Debug, Default, Clone)]
 pub struct AStar {
-    g: Vec<f64>,
-    parent: Vec<u32>,
-    /// 2·generation when the area's g is valid this query, +1 once it is closed.
-    stamp: Vec<u32>,
+    nodes: Vec<Node>,
     generation: u32,
     heap: RadixHeap,
     steps: Vec<Step>,
@@ -181,14 +187,12 @@ impl AStar {
         if n >= NONE as usize {
             return Err(PlanError::TooLarge(n));
         }
-        if self.g.len() != n {
-            self.g = vec![f64::INFINITY; n];
-            self.parent = vec![NONE; n];
-            self.stamp = vec![0; n];
+        if self.nodes.len() != n {
+            self.nodes = vec![Node { g: f64::INFINITY, parent: NONE, stamp: 0 }; n];
             self.generation = 0;
         }
         if self.generation >= u32::MAX / 2 - 1 {
-            self.stamp.fill(0);
+            self.nodes.iter_mut().for_each(|v| v.stamp = 0);
             self.generation = 0;
         }
         self.generation += 1;
@@ -215,20 +219,19 @@ impl AStar {
         }
         let w = req.gain_weight;
         let (goal, open) = (req.goal, self.open_gen());
-        self.g[req.start] = 0.0;
-        self.parent[req.start] = NONE;
-        self.stamp[req.start] = open;
+        self.nodes[req.start] = Node { g: 0.0, parent: NONE, stamp: open };
         self.heap.push(space.heuristic(req.start, goal), req.start as u32);
         let mut steps = std::mem::take(&mut self.steps);
         let mut expanded = 0;
         let mut found = false;
         while let Some(area) = self.heap.pop() {
             let a = area as usize;
-            if self.stamp[a] != open {
+            let node = &mut self.nodes[a];
+            if node.stamp != open {
                 continue; // closed already: a stale entry
             }
-            let g = self.g[a];
-            self.stamp[a] = open + 1;
+            node.stamp = open + 1;
+            let g = node.g;
             expanded += 1;
             if a == goal {
                 found = true;
@@ -245,13 +248,11 @@ impl AStar {
                     c += s.length * w * (1.0 - gain[b] as f64);
                 }
                 let nb = g + c;
-                let st = self.stamp[b];
-                if st == open + 1 || (st == open && nb >= self.g[b]) {
+                let nd = &mut self.nodes[b];
+                if nd.stamp == open + 1 || (nd.stamp == open && nb >= nd.g) {
                     continue;
                 }
-                self.g[b] = nb;
-                self.parent[b] = area;
-                self.stamp[b] = open;
+                *nd = Node { g: nb, parent: area, stamp: open };
                 self.heap.push(nb + space.heuristic(b, goal), b as u32);
             }
         }
@@ -261,13 +262,13 @@ impl AStar {
         }
         let mut areas = vec![goal];
         let mut a = goal;
-        while self.parent[a] != NONE {
-            a = self.parent[a] as usize;
+        while self.nodes[a].parent != NONE {
+            a = self.nodes[a].parent as usize;
             areas.push(a);
         }
         areas.reverse();
         let length = path_length(space, &areas, &mut self.steps);
-        Ok(Some(Path { areas, length, cost: self.g[goal], expanded }))
+        Ok(Some(Path { areas, length, cost: self.nodes[goal].g, expanded }))
     }
 
     /// Dijkstra from `start` over unblocked areas: the metric path length to every area
@@ -283,30 +284,30 @@ impl AStar {
         self.reset(n)?;
         let open = self.open_gen();
         let mut dist = vec![f64::INFINITY; n];
-        self.g[start] = 0.0;
-        self.stamp[start] = open;
+        self.nodes[start] = Node { g: 0.0, parent: NONE, stamp: open };
         self.heap.push(0.0, start as u32);
         let mut steps = std::mem::take(&mut self.steps);
         while let Some(area) = self.heap.pop() {
             let a = area as usize;
-            if self.stamp[a] != open {
+            let node = &mut self.nodes[a];
+            if node.stamp != open {
                 continue;
             }
-            let g = self.g[a];
-            self.stamp[a] = open + 1;
+            node.stamp = open + 1;
+            let g = node.g;
             dist[a] = g;
             space.neighbours(a, &mut steps);
             for s in &steps {
                 let b = s.to;
-                if blocked.is_some_and(|bl| bl[b]) || self.stamp[b] == open + 1 {
+                let nd = &mut self.nodes[b];
+                if blocked.is_some_and(|bl| bl[b]) || nd.stamp == open + 1 {
                     continue;
                 }
                 let nb = g + s.length;
-                if self.stamp[b] == open && nb >= self.g[b] {
+                if nd.stamp == open && nb >= nd.g {
                     continue;
                 }
-                self.g[b] = nb;
-                self.stamp[b] = open;
+                *nd = Node { g: nb, parent: area, stamp: open };
                 self.heap.push(nb, b as u32);
             }
         }
