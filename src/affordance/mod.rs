@@ -155,17 +155,21 @@ pub fn evaluate_into(
         return Err(AffordanceError::WrongLength { expected: n, got: out.len() });
     }
     let ev = affordance.prepare(ctx)?;
-    let support = ev.support();
-    match support {
+    fill(&*ev, ctx.space, out);
+    Ok(ev.support())
+}
+
+/// Scores every area: the support's disc, the constant outside it; or all areas.
+fn fill(ev: &dyn Evaluator, space: &dyn Space, out: &mut [f32]) {
+    match ev.support() {
         Some(s) => {
             out.fill(s.outside);
             let mut areas = Vec::new();
-            ctx.space.areas_within(s.centre, s.radius, &mut areas);
-            fill_areas(&*ev, ctx.space, &areas, out);
+            space.areas_within(s.centre, s.radius, &mut areas);
+            fill_areas(ev, space, &areas, out);
         }
-        None => fill_all(&*ev, ctx.space, out),
+        None => fill_all(ev, space, out),
     }
-    Ok(support)
 }
 
 fn fill_all(ev: &dyn Evaluator, space: &dyn Space, out: &mut [f32]) {
@@ -228,15 +232,7 @@ impl Windowed {
             }
             _ => {
                 self.map = AreaMap::filled(n, 0.0);
-                match new {
-                    Some(s) => {
-                        self.map.fill(s.outside);
-                        let mut areas = Vec::new();
-                        ctx.space.areas_within(s.centre, s.radius, &mut areas);
-                        fill_areas(&*ev, ctx.space, &areas, &mut self.map);
-                    }
-                    None => fill_all(&*ev, ctx.space, &mut self.map),
-                }
+                fill(&*ev, ctx.space, &mut self.map);
                 self.last_evaluated = n;
             }
         }
