@@ -213,19 +213,22 @@ impl Stam {
 }
 
 /// The following STAM of [`Library::following`](crate::library::Library::following): distance
-/// band × behind × personal space (cropping below 0.3) × visibility.
+/// band × behind × personal space (cropping below 0.3) × visibility, combined by a weighted
+/// geometric mean (the bearing at half weight).
 pub fn following_config() -> Config {
-    let lib = crate::library::Library::following();
-    let layer = |name: &str| {
-        let s = lib.get(name).cloned().ok_or_else(|| format!("missing {name}"));
-        s.map(|s| Layer::new(name, s))
-    };
-    let layers: Vec<Layer> = ["follow-distance", "follow-behind", "personal-space", "target-visible"]
-        .iter()
-        .filter_map(|n| layer(n).ok())
-        .map(|l| if l.name == "personal-space" { l.crop_below(0.3) } else { l })
-        .collect();
+    let mut layers = Vec::new();
+    let mut weights = Vec::new();
+    for (name, signature) in crate::library::Library::following().signatures {
+        let layer = Layer::new(name.as_str(), signature);
+        let (layer, w) = match name.as_str() {
+            "personal-space" => (layer.crop_below(0.3), 1.0),
+            "follow-behind" => (layer, 0.5),
+            _ => (layer, 1.0),
+        };
+        layers.push(layer);
+        weights.push(w);
+    }
     let mut c = Config::new(layers);
-    c.phi = Phi::WeightedGeometricMean(vec![1.0, 0.5, 1.0, 1.0]);
+    c.phi = Phi::WeightedGeometricMean(weights);
     c
 }

@@ -12,6 +12,7 @@
 //!     x=0              x=7       x=12
 //! ```
 
+use crate::Error;
 use crate::geom::{Point2, Pose2};
 use crate::space::{GridSpace, Occupancy, RoomOutline, SpaceError, UnknownPolicy};
 use crate::state::{Entity, EntityKind, Task, TaskKind, WorldState};
@@ -37,9 +38,9 @@ fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Point2> {
 
 /// The apartment of the module docs, at `resolution` metres per cell (0.05 is the default
 /// size, 240 × 160 cells).
-pub fn apartment(resolution: f64) -> Result<Scene, SpaceError> {
+pub fn apartment(resolution: f64) -> Result<Scene, Error> {
     if !(resolution.is_finite() && resolution > 0.0 && resolution <= 0.5) {
-        return Err(SpaceError::BadResolution(resolution));
+        return Err(SpaceError::BadResolution(resolution).into());
     }
     let (w, h) = ((12.0 / resolution).round() as usize, (8.0 / resolution).round() as usize);
     let mut cells = vec![Occupancy::Free; w * h];

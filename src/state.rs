@@ -107,6 +107,9 @@ pub enum StateError {
         /// The id that was not found.
         target: String,
     },
+    /// An update for an entity that is not in the state.
+    #[error("no entity has the id '{0}'")]
+    NoSuchEntity(String),
     /// A time that is NaN or infinite.
     #[error("time must be finite, got {0}")]
     BadTime(f64),
@@ -173,13 +176,12 @@ impl WorldState {
         if !t.is_finite() {
             return Err(StateError::BadTime(t));
         }
-        let i = *self.index.get(id).ok_or_else(|| StateError::UnknownEntity {
-            index: usize::MAX,
-            kind: TaskKind::Follow,
-            target: id.to_string(),
-        })?;
-        if !pose.is_finite() || !velocity.is_finite() {
+        let i = *self.index.get(id).ok_or_else(|| StateError::NoSuchEntity(id.to_string()))?;
+        if !pose.is_finite() {
             return Err(StateError::NotFinite { id: id.into(), what: "pose" });
+        }
+        if !velocity.is_finite() {
+            return Err(StateError::NotFinite { id: id.into(), what: "velocity" });
         }
         self.time = t;
         self.entities[i].pose = pose;
@@ -202,8 +204,15 @@ mod tests {
         let mut nan = p.clone();
         nan.pose.heading = f64::NAN;
         assert!(matches!(WorldState::new(0.0, vec![nan], vec![]), Err(StateError::NotFinite { .. })));
-        let e = WorldState::new(0.0, vec![p.clone(), p], vec![]);
+        let e = WorldState::new(0.0, vec![p.clone(), p.clone()], vec![]);
         assert!(matches!(e, Err(StateError::DuplicateId(_))));
+        let mut s = WorldState::new(0.0, vec![p], vec![]).unwrap();
+        let e = s.update(1.0, "carol", Pose2::default(), Point2::default());
+        assert!(matches!(e, Err(StateError::NoSuchEntity(ref id)) if id == "carol"));
+        let e = s.update(1.0, "alice", Pose2::default(), Point2::new(f64::INFINITY, 0.0));
+        assert!(matches!(e, Err(StateError::NotFinite { what: "velocity", .. })));
+        s.update(2.0, "alice", Pose2::new(3.0, 0.0, 0.0), Point2::default()).unwrap();
+        assert_eq!((s.time(), s.entity("alice").map(|e| e.pose.x)), (2.0, Some(3.0)));
     }
 
     #[test]
