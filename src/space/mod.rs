@@ -81,9 +81,12 @@ pub trait Space: Send + Sync {
         self.len() == 0
     }
 
-    /// A lower bound on the length of any path from `a` to `b` (used by A*; must never
-    /// overestimate). Default: the distance between the centres, which holds when every step
-    /// is at least as long as the distance between its ends.
+    /// A lower bound on the length of any path from `a` to `b`, used by A*. It must be
+    /// *consistent*: for every step `a → c` of length `l`, `heuristic(a, b) ≤ l + heuristic(c, b)`
+    /// (which also makes it admissible). The planner closes each area once, so an admissible but
+    /// inconsistent heuristic could return a longer path. Default: the distance between the
+    /// centres, consistent whenever every step is at least as long as the distance between its
+    /// ends.
     fn heuristic(&self, a: AreaId, b: AreaId) -> f64 {
         self.centre(a).dist(self.centre(b))
     }

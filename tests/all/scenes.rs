@@ -61,3 +61,33 @@ fn derived_graph_and_rooms_run_the_same_code() {
     let names: Vec<&str> = path.areas.iter().map(|&a| rooms.rooms()[a].name.as_str()).collect();
     assert_eq!(names, vec!["hall", "kitchen", "living"]);
 }
+
+/// The planner closes each area once, so every backend's heuristic must be consistent:
+/// h(a) ≤ step length + h(next) for every step, towards any goal.
+#[test]
+fn heuristics_are_consistent_on_every_backend() {
+    let scene = stam::scenes::apartment(0.1).expect("scene");
+    let grid = Arc::new(scene.grid.clone());
+    let topo = topo_from_grid(grid.clone(), 0.5, None).expect("graph");
+    let rooms = rooms_from_grid(&scene.grid, &scene.rooms, 0.6).expect("rooms");
+    let spaces: [&dyn Space; 3] = [&*grid, &topo, &rooms];
+    let mut steps = Vec::new();
+    for space in spaces {
+        let goals: Vec<usize> = (0..space.len()).step_by((space.len() / 7).max(1)).collect();
+        for a in 0..space.len() {
+            space.neighbours(a, &mut steps);
+            for s in &steps {
+                for &b in &goals {
+                    let (ha, hc) = (space.heuristic(a, b), space.heuristic(s.to, b));
+                    assert!(
+                        ha <= s.length + hc + 1e-9,
+                        "{}: h({a})={ha} > {} + h({})={hc}",
+                        space.kind(),
+                        s.length,
+                        s.to
+                    );
+                }
+            }
+        }
+    }
+}
