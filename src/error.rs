@@ -4,6 +4,7 @@ use crate::affordance::AffordanceError;
 use crate::compose::ComposeError;
 use crate::costmap::InflationError;
 use crate::gain::GainError;
+use crate::learn::LearnError;
 use crate::movingai::MovingAiError;
 use crate::plan::PlanError;
 use crate::select::SelectParamError;
@@ -37,6 +38,9 @@ pub enum Error {
     /// The planner.
     #[error(transparent)]
     Plan(#[from] PlanError),
+    /// Learning a signature.
+    #[error(transparent)]
+    Learn(#[from] LearnError),
     /// A MovingAI file.
     #[error(transparent)]
     MovingAi(#[from] MovingAiError),

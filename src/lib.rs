@@ -51,6 +51,7 @@ pub mod costmap;
 mod error;
 pub mod gain;
 pub mod geom;
+pub mod learn;
 pub mod library;
 pub mod map;
 pub mod movingai;

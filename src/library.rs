@@ -4,11 +4,13 @@
 //! [`Affordance`]); a [`Library`] names them so that worlds and tasks refer to them by name.
 
 use crate::affordance::{
-    Affordance, AffordanceError, BearingSector, Context, DistanceBand, Evaluator, PersonalSpace,
+    Affordance, AffordanceError, BearingSector, Context, DistanceBand, Evaluator, Learned, PersonalSpace,
     SemanticLabels, Visibility,
 };
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::Path;
 
 /// A designed signature θ, one variant per built-in STA function.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -23,6 +25,8 @@ pub enum Signature {
     Visibility(Visibility),
     /// See [`SemanticLabels`].
     Semantic(SemanticLabels),
+    /// A signature learned from demonstrations; see [`Learned`].
+    Learned(Learned),
 }
 
 impl Signature {
@@ -33,6 +37,7 @@ impl Signature {
             Signature::PersonalSpace(s) => s,
             Signature::Visibility(s) => s,
             Signature::Semantic(s) => s,
+            Signature::Learned(s) => s,
         }
     }
     /// Checks the parameters.
@@ -43,6 +48,8 @@ impl Signature {
             Signature::PersonalSpace(s) => s.validate(),
             Signature::Visibility(s) => s.validate(),
             Signature::Semantic(s) => s.validate(),
+            // A mixture is checked when it is built or read.
+            Signature::Learned(_) => Ok(()),
         }
     }
 }
@@ -60,6 +67,71 @@ pub struct Library {
     pub signatures: BTreeMap<String, Signature>,
 }
 
+/// Version of the library file format written by [`Library::save`].
+pub const LIBRARY_VERSION: u32 = 1;
+
+/// The library file: a version and the signatures.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LibraryFile {
+    version: u32,
+    signatures: BTreeMap<String, Signature>,
+}
+
+/// Errors reading or writing a library file.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LibraryError {
+    /// The file could not be read or written.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// What failed.
+        message: String,
+    },
+    /// The file is not a valid library (RON syntax, a misspelt field, a bad mixture).
+    #[error("{path}:{line}:{column}: {message}")]
+    Parse {
+        /// The file.
+        path: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What was expected.
+        message: String,
+    },
+    /// A file written by a newer version.
+    #[error("{path}: library version {found} is not supported (this build reads version {supported})")]
+    Version {
+        /// The file.
+        path: String,
+        /// The version in the file.
+        found: u32,
+        /// The version this build reads.
+        supported: u32,
+    },
+}
+
+/// Writes `text` to `path` through a temporary file in the same folder and a rename, so the
+/// file is either the old one or the whole new one, never half-written.
+pub fn write_atomically(path: &Path, text: &str) -> Result<(), LibraryError> {
+    let io =
+        |e: std::io::Error| LibraryError::Io { path: path.display().to_string(), message: e.to_string() };
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(text.as_bytes())?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(io)
+}
 impl Library {
     /// The signature of this name.
     pub fn get(&self, name: &str) -> Option<&Signature> {
@@ -68,6 +140,43 @@ impl Library {
     /// Adds or replaces a signature.
     pub fn insert(&mut self, name: impl Into<String>, s: Signature) {
         self.signatures.insert(name.into(), s);
+    }
+
+    /// Reads a library file (RON, with a `version`).
+    pub fn load(path: &Path) -> Result<Self, LibraryError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| LibraryError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        Self::parse(&text, &path.display().to_string())
+    }
+
+    /// Parses library RON text; `path` names it in errors.
+    pub fn parse(text: &str, path: &str) -> Result<Self, LibraryError> {
+        let f: LibraryFile = ron::from_str(text).map_err(|e| LibraryError::Parse {
+            path: path.into(),
+            line: e.position.line,
+            column: e.position.col,
+            message: e.code.to_string(),
+        })?;
+        if f.version > LIBRARY_VERSION {
+            return Err(LibraryError::Version {
+                path: path.into(),
+                found: f.version,
+                supported: LIBRARY_VERSION,
+            });
+        }
+        Ok(Self { signatures: f.signatures })
+    }
+
+    /// The library as RON text.
+    pub fn to_ron(&self) -> Result<String, LibraryError> {
+        let f = LibraryFile { version: LIBRARY_VERSION, signatures: self.signatures.clone() };
+        ron::ser::to_string_pretty(&f, ron::ser::PrettyConfig::default())
+            .map_err(|e| LibraryError::Io { path: String::new(), message: e.to_string() })
+    }
+
+    /// Writes the library to `path` atomically.
+    pub fn save(&self, path: &Path) -> Result<(), LibraryError> {
+        write_atomically(path, &self.to_ron()?)
     }
 
     /// Designed signatures for following a person, from human-robot following studies
@@ -92,5 +201,58 @@ impl Library {
         );
         l.insert("target-visible", Signature::Visibility(Visibility { max_range: 8.0, soft: 1.0 }));
         l
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::learn::{Frame, Gmm};
+
+    fn lib() -> Library {
+        let mut l = Library::following();
+        let model = Gmm::new(
+            vec![1.0],
+            vec![vec![-1.5, 0.0, 1.0, 0.0]],
+            vec![vec![0.1, 0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.1]],
+        )
+        .unwrap();
+        let columns = ["x", "y", "cos", "sin"].iter().map(|s| s.to_string()).collect();
+        l.insert(
+            "learned-follow",
+            Signature::Learned(Learned { frame: Some(Frame::Target), columns, model }),
+        );
+        l
+    }
+
+    #[test]
+    fn round_trips_through_ron_atomically() {
+        let dir = std::env::temp_dir().join(format!("stam-lib-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("lib.ron");
+        let l = lib();
+        l.save(&path).unwrap();
+        assert_eq!(Library::load(&path).unwrap(), l);
+        let leftovers: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+            .collect();
+        assert!(leftovers.is_empty());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn bad_files_name_the_place() {
+        let text = lib().to_ron().unwrap();
+        let e = Library::parse(&text.replacen("version: 1", "version: 9", 1), "l.ron").unwrap_err();
+        assert!(matches!(e, LibraryError::Version { found: 9, .. }));
+        let e = Library::parse(&text.replacen("max_range", "max_rnage", 1), "l.ron").unwrap_err();
+        let LibraryError::Parse { line, .. } = &e else { panic!("{e}") };
+        assert!(*line > 1, "{e}");
+        assert!(e.to_string().starts_with("l.ron:"), "{e}");
+        // A covariance that is not positive definite is caught on reading.
+        let e = Library::parse(&text.replacen("0.1,", "-0.1,", 1), "l.ron").unwrap_err();
+        assert!(e.to_string().contains("positive definite"), "{e}");
     }
 }

@@ -15,15 +15,18 @@
 //! | [`PersonalSpace`] | 1 − proxemic cost of people (asymmetric Gaussian, speed-elongated) | disc |
 //! | [`Visibility`] | line of sight to the target within a range | disc |
 //! | [`SemanticLabels`] | label → likelihood, keep-out labels → 0 | none |
+//! | [`Learned`] | a fitted mixture's density of the follower's position given the target's pose | none |
 
 mod bearing;
 mod distance;
+mod learned;
 mod proxemic;
 mod semantic;
 mod visibility;
 
 pub use bearing::BearingSector;
 pub use distance::DistanceBand;
+pub use learned::Learned;
 pub use proxemic::PersonalSpace;
 pub use semantic::SemanticLabels;
 pub use visibility::Visibility;
@@ -78,6 +81,11 @@ pub trait Evaluator: Send + Sync {
     fn support(&self) -> Option<Support> {
         None
     }
+    /// A fast path that scores every area of `space` at once (e.g. row by row on a grid):
+    /// returns `false`, the default, to be scored area by area with [`Evaluator::value`].
+    fn fill(&self, _space: &dyn Space, _out: &mut [f32]) -> bool {
+        false
+    }
 }
 
 /// Errors of affordance evaluation and signatures.
@@ -96,6 +104,9 @@ pub enum AffordanceError {
         /// The value given.
         value: f64,
     },
+    /// A learned signature that cannot be used as asked.
+    #[error("learned signature: {0}")]
+    Learned(String),
     /// An output slice whose length is not the number of areas.
     #[error("map has {got} values for {expected} areas")]
     WrongLength {
@@ -159,8 +170,12 @@ pub fn evaluate_into(
     Ok(ev.support())
 }
 
-/// Scores every area: the support's disc, the constant outside it; or all areas.
+/// Scores every area: the evaluator's own fast path; else the support's disc and the constant
+/// outside it; else all areas.
 fn fill(ev: &dyn Evaluator, space: &dyn Space, out: &mut [f32]) {
+    if ev.fill(space, out) {
+        return;
+    }
     match ev.support() {
         Some(s) => {
             out.fill(s.outside);

@@ -478,6 +478,10 @@ impl Space for GridSpace {
         }
     }
 
+    fn as_grid(&self) -> Option<&GridSpace> {
+        Some(self)
+    }
+
     fn obstacle_distance(&self) -> Option<Vec<f64>> {
         let res = self.resolution;
         Some(self.squared_distance_transform().into_iter().map(|d2| d2.sqrt() * res).collect())

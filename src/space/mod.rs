@@ -105,6 +105,12 @@ pub trait Space: Send + Sync {
         None
     }
 
+    /// The space as a regular grid, for evaluators with a row-by-row fast path
+    /// ([`Evaluator::fill`](crate::affordance::Evaluator::fill)). Only [`GridSpace`] says yes.
+    fn as_grid(&self) -> Option<&GridSpace> {
+        None
+    }
+
     /// Axis-aligned bounding box of the space, (lower-left, upper-right), from area centres.
     fn bounds(&self) -> (Point2, Point2) {
         let mut lo = Point2::new(f64::INFINITY, f64::INFINITY);

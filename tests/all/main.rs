@@ -2,6 +2,7 @@
 //! `#[ignore]`d (a fresh clone has no such folder); `.ci/run` runs them with `--ignored`.
 
 mod equivalence;
+mod learn_reference;
 mod movingai;
 mod scenes;
 
@@ -12,4 +13,12 @@ pub fn shared_data() -> PathBuf {
     std::env::var_os("STAM_SHARED_DATA")
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data"))
+}
+
+/// The shared reference folder (scikit-learn and gmr results): `$STAM_SHARED_REFERENCE`, else
+/// `reference` beside the shared data folder.
+pub fn shared_reference() -> PathBuf {
+    std::env::var_os("STAM_SHARED_REFERENCE")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| shared_data().join("../reference"))
 }

@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""Times scikit-learn GaussianMixture and a vectorised numpy grid evaluation on the same data
+as `cargo bench --bench learn`, for docs/benchmarks.md. Run by hand; the crate never needs
+Python.
+
+    pip install scikit-learn numpy
+    python3 benches/scripts/sklearn_baseline.py [../shared/reference]
+"""
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from sklearn.mixture import GaussianMixture
+
+ref = Path(sys.argv[1] if len(sys.argv) > 1 else "../shared/reference")
+X = np.loadtxt(ref / "mix6d_n10000.csv", delimiter=",", skiprows=1)
+
+
+def fit_all(n_init, tol=1e-3):
+    bics = []
+    for k in range(1, 9):
+        g = GaussianMixture(k, covariance_type="full", init_params="kmeans", reg_covar=1e-6, tol=tol,
+                            max_iter=100, n_init=n_init, random_state=0).fit(X)
+        bics.append(g.bic(X))
+    return bics
+
+
+def timed(f, repeats):
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        out = f()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times), out
+
+
+t, bics = timed(lambda: fit_all(5), 3)
+print(f"sklearn fit k=1..8 n_init=5 tol=1e-3: median {t * 1e3:.0f} ms, best k {int(np.argmin(bics)) + 1}, BIC {min(bics):.1f}")
+g4 = GaussianMixture(4, covariance_type="full", n_init=5, random_state=0).fit(X)
+t, _ = timed(lambda: g4.score_samples(X), 20)
+print(f"sklearn score_samples k=4 n=10000: median {t * 1e3:.2f} ms")
+
+grid = json.loads((ref / "gmr_grid_k8.json").read_text())
+c = grid["conditional"]
+w, mu, cov = np.array(c["priors"]), np.array(c["means"]), np.array(c["covariances"])
+xs = (np.arange(1000) + 0.5) * 0.01
+XX, YY = np.meshgrid(xs, xs)
+P = np.stack([XX.ravel(), YY.ravel()], axis=1)
+
+
+def numpy_grid():
+    dens = np.zeros(len(P))
+    for k in range(len(w)):
+        inv = np.linalg.inv(cov[k])
+        d = P - mu[k]
+        q = np.einsum("ij,jk,ik->i", d, inv, d)
+        dens += w[k] * np.exp(-0.5 * q) / (2 * np.pi * np.sqrt(np.linalg.det(cov[k])))
+    return dens
+
+
+t, dens = timed(numpy_grid, 10)
+print(f"numpy grid 1000x1000 k=8: median {t * 1e3:.1f} ms, checksum {dens.sum():.8f} (reference {grid['checksum']:.8f})")

@@ -1,0 +1,210 @@
+//! A learned STA: θ is a Gaussian mixture fitted to demonstrations.
+//!
+//! For the target's pose in s_E(t), the map scores each area by the density of the follower's
+//! position there, given the target's pose:
+//!
+//! - [`Frame::Target`]: the model is p(x, y, cos α, sin α) of the follower in the target's
+//!   frame; the position marginal p(x, y) is rotated and moved onto the target's pose.
+//! - [`Frame::Absolute`]: the model is the paper's p(x_T, y_T, α_T, x_F, y_F, α_F); Gaussian
+//!   Mixture Regression conditions it on the target's pose and takes the (x_F, y_F) marginal.
+//!
+//! **Normalisation to [0, 1]:** the density divided by the mixture's density at the best of its
+//! component means (the mode for separated components, a close lower bound of it otherwise),
+//! clamped to 1. It does not depend on which areas the space has, so maps from different
+//! representations compare.
+//!
+//! [`Learned::preferred_heading`] gives the heading to hold at a point: the conditional mean of
+//! the heading given the target's pose and the position.
+
+use super::{Affordance, AffordanceError, Context, Evaluator};
+use crate::geom::{Point2, Pose2, wrap_angle};
+use crate::learn::{Frame, Gmm, GridSpec};
+use crate::space::{AreaId, Space};
+use serde::{Deserialize, Serialize};
+
+/// θ of a learned affordance: the mixture, what its dimensions are, and in which frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Learned {
+    /// How the dimensions relate to poses; `None` for a model of arbitrary columns, which can be
+    /// queried but is not an affordance.
+    pub frame: Option<Frame>,
+    /// Names of the model's dimensions, in order.
+    pub columns: Vec<String>,
+    /// The mixture θ = ⟨π_i, μ_i, Σ_i⟩.
+    pub model: Gmm,
+}
+
+impl Learned {
+    fn frame(&self) -> Result<Frame, AffordanceError> {
+        use crate::learn::PoseFeatures;
+        let f = self.frame.ok_or_else(|| {
+            AffordanceError::Learned(
+                "a model of raw columns is not an affordance: fit it with a pose frame".into(),
+            )
+        })?;
+        if self.model.dim() != f.dim() {
+            return Err(AffordanceError::Learned(format!(
+                "a {f:?}-frame model needs {} dimensions, this one has {}",
+                f.dim(),
+                self.model.dim()
+            )));
+        }
+        Ok(f)
+    }
+
+    /// The density of the follower's position, in the world frame, for a target at `target`.
+    pub fn position_density(&self, target: Pose2) -> Result<Gmm, AffordanceError> {
+        let bad = |e: crate::learn::LearnError| AffordanceError::Learned(e.to_string());
+        match self.frame()? {
+            Frame::Target => {
+                let local = self.model.marginal(&[0, 1]).map_err(bad)?;
+                let (s, c) = target.heading.sin_cos();
+                let means = local
+                    .means()
+                    .iter()
+                    .map(|m| {
+                        let p = target.to_world(Point2::new(m[0], m[1]));
+                        vec![p.x, p.y]
+                    })
+                    .collect();
+                // Σ_world = R Σ Rᵀ.
+                let covs = local
+                    .covariances()
+                    .iter()
+                    .map(|v| {
+                        let (a, b, d) = (v[0], v[1], v[3]);
+                        let xx = c * c * a - 2.0 * c * s * b + s * s * d;
+                        let xy = c * s * a + (c * c - s * s) * b - c * s * d;
+                        let yy = s * s * a + 2.0 * c * s * b + c * c * d;
+                        vec![xx, xy, xy, yy]
+                    })
+                    .collect();
+                Gmm::new(local.weights().to_vec(), means, covs).map_err(bad)
+            }
+            Frame::Absolute => self
+                .model
+                .condition(&[0, 1, 2], &[target.x, target.y, target.heading])
+                .and_then(|c| c.marginal(&[0, 1]))
+                .map_err(bad),
+        }
+    }
+
+    /// The heading the follower should hold at `p` for a target at `target`.
+    pub fn preferred_heading(&self, target: Pose2, p: Point2) -> Result<f64, AffordanceError> {
+        let bad = |e: crate::learn::LearnError| AffordanceError::Learned(e.to_string());
+        match self.frame()? {
+            Frame::Target => {
+                let l = target.to_local(p);
+                let m = self.model.condition(&[0, 1], &[l.x, l.y]).map_err(bad)?.mean();
+                Ok(wrap_angle(m[1].atan2(m[0]) + target.heading))
+            }
+            Frame::Absolute => {
+                let c =
+                    self.model.condition(&[0, 1, 2, 3, 4], &[target.x, target.y, target.heading, p.x, p.y]);
+                Ok(wrap_angle(c.map_err(bad)?.mean()[0]))
+            }
+        }
+    }
+}
+
+struct Eval {
+    density: Gmm,
+    inv_peak: f64,
+}
+
+impl Evaluator for Eval {
+    fn value(&self, _a: AreaId, at: Point2) -> f32 {
+        let p = self.density.score_samples(&[at.x, at.y]).map_or(0.0, |s| s[0].exp());
+        (p * self.inv_peak).clamp(0.0, 1.0) as f32
+    }
+    fn fill(&self, space: &dyn Space, out: &mut [f32]) -> bool {
+        let Some(g) = space.as_grid() else { return false };
+        let spec = GridSpec {
+            x_min: g.origin().x,
+            y_min: g.origin().y,
+            cell: g.resolution(),
+            cols: g.width(),
+            rows: g.height(),
+        };
+        let mut dens = vec![0.0f64; out.len()];
+        if self.density.density_grid(&spec, &mut dens).is_err() {
+            return false;
+        }
+        for (o, p) in out.iter_mut().zip(&dens) {
+            *o = (p * self.inv_peak).clamp(0.0, 1.0) as f32;
+        }
+        true
+    }
+}
+
+impl Affordance for Learned {
+    fn prepare<'a>(&'a self, ctx: &Context<'a>) -> Result<Box<dyn Evaluator + 'a>, AffordanceError> {
+        let target = ctx.target()?.pose;
+        let density = self.position_density(target)?;
+        let at_means: Vec<f64> = density.means().concat();
+        let peak = density
+            .score_samples(&at_means)
+            .map_err(|e| AffordanceError::Learned(e.to_string()))?
+            .into_iter()
+            .fold(f64::NEG_INFINITY, f64::max)
+            .exp();
+        let inv_peak = if peak > 0.0 { 1.0 / peak } else { 0.0 };
+        Ok(Box::new(Eval { density, inv_peak }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::testutil::*;
+    use super::super::{Context, evaluate};
+    use super::*;
+    use crate::learn::{FitOptions, PoseFeatures};
+
+    /// Demonstrations: the follower 1.5 m behind the target, facing it, with some spread.
+    fn learned(frame: Frame) -> Learned {
+        let mut rows = Vec::new();
+        for i in 0..400 {
+            let t = i as f64;
+            let target = Pose2::new((t * 0.37).sin() * 3.0, (t * 0.21).cos() * 3.0, (t * 0.13).sin() * 2.5);
+            let local = Point2::new(-1.5 + 0.2 * (t * 1.7).sin(), 0.25 * (t * 2.3).cos());
+            let p = target.to_world(local);
+            let follower = Pose2::new(p.x, p.y, target.heading + 0.1 * (t * 0.9).sin());
+            rows.extend(frame.features(target, follower));
+        }
+        let (model, _) = Gmm::fit(&rows, frame.dim(), &FitOptions::new(2)).unwrap();
+        let columns = (0..frame.dim()).map(|i| format!("f{i}")).collect();
+        Learned { frame: Some(frame), columns, model }
+    }
+
+    #[test]
+    fn learned_following_puts_the_follower_behind_the_target() {
+        let g = open_grid();
+        let (s, t) = alice(); // at the origin facing +x
+        let l = learned(Frame::Target);
+        let ctx = Context { space: &g, state: &s, task: &t };
+        let m = evaluate(&l, &ctx).unwrap();
+        let best = g.centre(m.argmax().unwrap());
+        assert!((best.x + 1.5).abs() < 0.3 && best.y.abs() < 0.3, "best at {best:?}");
+        assert!(m.iter().all(|v| (0.0..=1.0).contains(v)));
+        // The grid fast path equals the per-area values.
+        let ev = l.prepare(&ctx).unwrap();
+        for a in (0..g.len()).step_by(997) {
+            assert!((ev.value(a, g.centre(a)) - m[a]).abs() < 1e-6);
+        }
+        let h = l.preferred_heading(s.entity("alice").unwrap().pose, best).unwrap();
+        assert!(h.abs() < 0.2, "heading {h}");
+    }
+
+    #[test]
+    fn raw_models_are_not_affordances() {
+        let mut l = learned(Frame::Target);
+        l.frame = None;
+        let g = open_grid();
+        let (s, t) = alice();
+        assert!(matches!(
+            l.prepare(&Context { space: &g, state: &s, task: &t }),
+            Err(AffordanceError::Learned(_))
+        ));
+    }
+}

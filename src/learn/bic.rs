@@ -1,0 +1,204 @@
+//! Choosing the number of components by BIC (paper: "a set of candidate GMMs has been computed
+//! with up to 8 components; the number of components has then been selected to minimize the
+//! Bayesian Information Criterion").
+
+use super::LearnError;
+use super::gmm::{FitOptions, FitReport, Gmm, check_data};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// One candidate mixture's scores.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Candidate {
+    /// Components.
+    pub k: usize,
+    /// BIC = −2 ln L + p ln n.
+    pub bic: f64,
+    /// AIC = −2 ln L + 2p.
+    pub aic: f64,
+    /// Mean ln p(x) per sample.
+    pub mean_log_likelihood: f64,
+    /// EM iterations of the kept start.
+    pub iterations: usize,
+    /// Whether the kept start converged.
+    pub converged: bool,
+}
+
+/// Every candidate, the chosen k and its mixture.
+#[derive(Debug, Clone)]
+pub struct Selection {
+    /// One per k, in increasing k.
+    pub candidates: Vec<Candidate>,
+    /// The k of lowest BIC.
+    pub chosen_k: usize,
+    /// The chosen mixture.
+    pub model: Gmm,
+}
+
+/// Fits k = 1..=k_max (each with `base.n_init` restarts, `base.k` ignored) and picks the k of
+/// lowest BIC. Every (k, restart) pair is fitted in parallel with its own seed, so the result
+/// does not depend on the number of threads.
+///
+/// Each k below k_max also gets one more start: the best (k+1)-component fit with its two
+/// closest components merged (the pair of least Runnalls KL bound, moment-preserving), refined
+/// by EM. The k-means starts find the same basin again and again when the data has more
+/// clusters than components; the merge start keeps the clusters and gives up the pair that
+/// costs least. The kept fit per k is the start with the best lower bound, as with restarts.
+pub fn select_by_bic(x: &[f64], d: usize, k_max: usize, base: &FitOptions) -> Result<Selection, LearnError> {
+    let n = check_data(x, d)?;
+    if k_max == 0 {
+        return Err(LearnError::BadParameter { what: "k_max".into(), expected: "at least 1", value: 0.0 });
+    }
+    if n < k_max {
+        return Err(LearnError::TooFewSamples { n, k: k_max });
+    }
+    let starts = if base.warm_start.is_some() { 1 } else { base.n_init.max(1) };
+    let jobs: Vec<(usize, usize)> = (1..=k_max).flat_map(|k| (0..starts).map(move |s| (k, s))).collect();
+    let fits: Vec<Result<(usize, Gmm, FitReport), LearnError>> = jobs
+        .par_iter()
+        .map(|&(k, s)| {
+            let opts = FitOptions {
+                k,
+                n_init: 1,
+                seed: super::gmm::start_seed(base.seed, k, s as u64),
+                warm_start: base.warm_start.clone().filter(|w| w.k() == k),
+                ..base.clone()
+            };
+            Gmm::fit(x, d, &opts).map(|(g, r)| (k, g, r))
+        })
+        .collect();
+    let mut best: Vec<Option<(Gmm, FitReport)>> = vec![None; k_max + 1];
+    for f in fits {
+        let (k, g, r) = f?;
+        if best[k].as_ref().is_none_or(|b| r.lower_bound > b.1.lower_bound) {
+            best[k] = Some((g, r));
+        }
+    }
+    // Downward pass: k_max − 1 … 1, each seeded by merging the best fit of k + 1.
+    for k in (1..k_max).rev() {
+        let Some(merged) = best[k + 1].as_ref().and_then(|(g, _)| merge_closest(g)) else { continue };
+        let opts = FitOptions { k, n_init: 1, warm_start: Some(merged), ..base.clone() };
+        let (g, r) = Gmm::fit(x, d, &opts)?;
+        if best[k].as_ref().is_none_or(|b| r.lower_bound > b.1.lower_bound) {
+            best[k] = Some((g, r));
+        }
+    }
+    let mut candidates = Vec::new();
+    let mut chosen: Option<(f64, usize, Gmm)> = None;
+    for (k, b) in best.into_iter().enumerate().skip(1) {
+        let Some((g, r)) = b else { continue };
+        let c = Candidate {
+            k,
+            bic: g.bic(x)?,
+            aic: g.aic(x)?,
+            mean_log_likelihood: g.score(x)?,
+            iterations: r.iterations,
+            converged: r.converged,
+        };
+        if chosen.as_ref().is_none_or(|(b, _, _)| c.bic < *b) {
+            chosen = Some((c.bic, k, g));
+        }
+        candidates.push(c);
+    }
+    let (_, chosen_k, model) = chosen.ok_or(LearnError::BadParameter {
+        what: "k_max".into(),
+        expected: "at least 1",
+        value: 0.0,
+    })?;
+    Ok(Selection { candidates, chosen_k, model })
+}
+
+/// The mixture with its pair of components of least Runnalls bound
+/// B(i, j) = ½[(w_i + w_j) ln|Σ_ij| − w_i ln|Σ_i| − w_j ln|Σ_j|] merged by moment matching
+/// (Runnalls 2007); `None` for a single component.
+fn merge_closest(g: &Gmm) -> Option<Gmm> {
+    let (k, d) = (g.k(), g.dim());
+    if k < 2 {
+        return None;
+    }
+    let logdet = |c: &[f64]| {
+        nalgebra::DMatrix::from_row_slice(d, d, c).cholesky().map(|ch| {
+            let l = ch.l();
+            2.0 * (0..d).map(|r| l[(r, r)].ln()).sum::<f64>()
+        })
+    };
+    let merge = |i: usize, j: usize| {
+        let (wi, wj) = (g.weights()[i], g.weights()[j]);
+        let w = wi + wj;
+        let (mi, mj) = (&g.means()[i], &g.means()[j]);
+        let mean: Vec<f64> = (0..d).map(|a| (wi * mi[a] + wj * mj[a]) / w).collect();
+        let cov: Vec<f64> = (0..d * d)
+            .map(|t| {
+                let (a, b) = (t / d, t % d);
+                (wi * (g.covariances()[i][t] + (mi[a] - mean[a]) * (mi[b] - mean[b]))
+                    + wj * (g.covariances()[j][t] + (mj[a] - mean[a]) * (mj[b] - mean[b])))
+                    / w
+            })
+            .collect();
+        (w, mean, cov)
+    };
+    let mut best: Option<(f64, usize, usize)> = None;
+    for i in 0..k {
+        for j in i + 1..k {
+            let (w, _, cov) = merge(i, j);
+            let (Some(lm), Some(li), Some(lj)) =
+                (logdet(&cov), logdet(&g.covariances()[i]), logdet(&g.covariances()[j]))
+            else {
+                continue;
+            };
+            let b = 0.5 * (w * lm - g.weights()[i] * li - g.weights()[j] * lj);
+            if best.is_none_or(|(bb, _, _)| b < bb) {
+                best = Some((b, i, j));
+            }
+        }
+    }
+    let (_, i, j) = best?;
+    let (w, mean, cov) = merge(i, j);
+    let mut weights = Vec::new();
+    let mut means = Vec::new();
+    let mut covs = Vec::new();
+    for c in (0..k).filter(|&c| c != i && c != j) {
+        weights.push(g.weights()[c]);
+        means.push(g.means()[c].clone());
+        covs.push(g.covariances()[c].clone());
+    }
+    weights.push(w);
+    means.push(mean);
+    covs.push(cov);
+    Gmm::new(weights, means, covs).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn picks_the_true_number_of_blobs() {
+        let truth = Gmm::new(
+            vec![0.3, 0.3, 0.4],
+            vec![vec![0.0, 0.0], vec![8.0, 0.0], vec![0.0, 8.0]],
+            vec![vec![1.0, 0.0, 0.0, 1.0]; 3],
+        )
+        .unwrap();
+        let x = truth.sample(900, 5);
+        let sel = select_by_bic(&x, 2, 5, &FitOptions { n_init: 2, ..FitOptions::new(1) }).unwrap();
+        assert_eq!(sel.chosen_k, 3);
+        assert_eq!(sel.candidates.len(), 5);
+        assert!(sel.candidates.windows(2).all(|w| w[0].k + 1 == w[1].k));
+    }
+
+    #[test]
+    fn merging_keeps_the_far_cluster() {
+        let g = Gmm::new(
+            vec![0.3, 0.3, 0.4],
+            vec![vec![0.0], vec![1.0], vec![20.0]],
+            vec![vec![0.5], vec![0.5], vec![0.5]],
+        )
+        .unwrap();
+        let m = merge_closest(&g).unwrap();
+        assert_eq!(m.k(), 2);
+        assert!(m.means().iter().any(|mu| (mu[0] - 20.0).abs() < 1e-12));
+        assert!(m.means().iter().any(|mu| (mu[0] - 0.5).abs() < 1e-12));
+        assert!((m.weights().iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,683 @@
+//! A Gaussian mixture with full covariances, fitted by EM in log space.
+//!
+//! Each component keeps the inverse W of the lower Cholesky factor C of its covariance
+//! (Σ = C Cᵀ, W = C⁻¹), so log N(x; μ, Σ) = −½ d ln 2π − Σ ln C_ii − ½ ‖W (x − μ)‖²; scikit-learn's
+//! `precisions_cholesky_` is Wᵀ ([`Gmm::precision_cholesky`]). EM follows scikit-learn's
+//! `GaussianMixture`: k-means labels give the first responsibilities, the M-step adds
+//! `reg_covar` to every covariance's diagonal and 10·ε to every component's weight, and EM stops
+//! when the mean log-likelihood per sample changes by less than `tol`.
+
+use super::LearnError;
+use super::kmeans::kmeans_labels;
+use nalgebra::DMatrix;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// The serialised form of a mixture: θ = ⟨π_i, μ_i, Σ_i⟩.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GmmParams {
+    /// Weights π_i, summing to 1.
+    pub weights: Vec<f64>,
+    /// Means μ_i.
+    pub means: Vec<Vec<f64>>,
+    /// Covariances Σ_i, row-major d × d.
+    pub covariances: Vec<Vec<f64>>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct Component {
+    /// W = C⁻¹, row-major d × d (lower triangular).
+    inv_chol: Vec<f64>,
+    /// ln π − ½ d ln 2π − Σ ln C_ii.
+    log_norm: f64,
+    /// C, row-major (lower), for sampling.
+    chol: Vec<f64>,
+}
+
+/// A fitted (or given) Gaussian mixture in d dimensions.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "GmmParams", into = "GmmParams")]
+pub struct Gmm {
+    d: usize,
+    params: GmmParams,
+    comps: Vec<Component>,
+}
+
+impl From<Gmm> for GmmParams {
+    fn from(g: Gmm) -> Self {
+        g.params
+    }
+}
+
+impl TryFrom<GmmParams> for Gmm {
+    type Error = LearnError;
+    fn try_from(p: GmmParams) -> Result<Self, LearnError> {
+        Gmm::new(p.weights, p.means, p.covariances)
+    }
+}
+
+/// How each EM start is initialised (scikit-learn's `init_params`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Init {
+    /// k-means++ seeding, then Lloyd iterations; the labels give the first responsibilities
+    /// (`"kmeans"`, the default).
+    #[default]
+    KMeans,
+    /// k-means++ seeding only: each sample goes to its nearest seed (`"k-means++"`).
+    KMeansPlusPlus,
+}
+
+/// How to fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitOptions {
+    /// Components.
+    pub k: usize,
+    /// Added to every covariance's diagonal (scikit-learn default 1e-6).
+    pub reg_covar: f64,
+    /// Convergence threshold on the change of the mean log-likelihood per sample (1e-3).
+    pub tol: f64,
+    /// Most EM iterations per start (100).
+    pub max_iter: usize,
+    /// Restarts; the start with the best final lower bound is kept (5).
+    pub n_init: usize,
+    /// Seed of the k-means initialisation.
+    pub seed: u64,
+    /// Initialisation of each start.
+    pub init: Init,
+    /// Start from this mixture instead of k-means (one start), as for updating θ.
+    pub warm_start: Option<Gmm>,
+}
+
+impl FitOptions {
+    /// scikit-learn's defaults with `n_init = 5`, for `k` components.
+    pub fn new(k: usize) -> Self {
+        Self {
+            k,
+            reg_covar: 1e-6,
+            tol: 1e-3,
+            max_iter: 100,
+            n_init: 5,
+            seed: 0,
+            init: Init::KMeans,
+            warm_start: None,
+        }
+    }
+    fn validate(&self) -> Result<(), LearnError> {
+        let bad = |what: &str, expected, value| {
+            Err(LearnError::BadParameter { what: what.into(), expected, value })
+        };
+        if self.k == 0 {
+            return bad("k (components)", "at least 1", 0.0);
+        }
+        if !(self.reg_covar.is_finite() && self.reg_covar >= 0.0) {
+            return bad("reg_covar", "finite and ≥ 0", self.reg_covar);
+        }
+        if !(self.tol.is_finite() && self.tol >= 0.0) {
+            return bad("tol", "finite and ≥ 0", self.tol);
+        }
+        if self.max_iter == 0 {
+            return bad("max_iter", "at least 1", 0.0);
+        }
+        if self.n_init == 0 {
+            return bad("n_init", "at least 1", 0.0);
+        }
+        Ok(())
+    }
+}
+
+/// How a fit went.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FitReport {
+    /// Whether EM met `tol` before `max_iter` (in the kept start).
+    pub converged: bool,
+    /// EM iterations of the kept start.
+    pub iterations: usize,
+    /// Final lower bound (mean log-likelihood of the last E-step) of the kept start.
+    pub lower_bound: f64,
+}
+
+const LN_2PI: f64 = 1.8378770664093453;
+
+impl Gmm {
+    /// A mixture from its parameters, checked: equal lengths, finite values, weights ≥ 0
+    /// summing to 1 (within 1e-6; renormalised), symmetric positive definite covariances.
+    pub fn new(
+        weights: Vec<f64>,
+        means: Vec<Vec<f64>>,
+        covariances: Vec<Vec<f64>>,
+    ) -> Result<Self, LearnError> {
+        let k = weights.len();
+        if k == 0 || means.len() != k || covariances.len() != k {
+            return Err(LearnError::BadModel(format!(
+                "{} weights, {} means and {} covariances: need the same number, at least 1",
+                k,
+                means.len(),
+                covariances.len()
+            )));
+        }
+        let d = means[0].len();
+        if d == 0 {
+            return Err(LearnError::BadModel("means have dimension 0".into()));
+        }
+        for (i, (m, c)) in means.iter().zip(&covariances).enumerate() {
+            if m.len() != d || c.len() != d * d {
+                return Err(LearnError::BadModel(format!(
+                    "component {i}: mean of {} and covariance of {} values for d = {d}",
+                    m.len(),
+                    c.len()
+                )));
+            }
+            if m.iter().chain(c).any(|v| !v.is_finite()) {
+                return Err(LearnError::BadModel(format!("component {i} has a non-finite parameter")));
+            }
+            for r in 0..d {
+                for s in 0..r {
+                    let (a, b) = (c[r * d + s], c[s * d + r]);
+                    if (a - b).abs() > 1e-9 * (1.0 + a.abs().max(b.abs())) {
+                        return Err(LearnError::BadModel(format!("covariance {i} is not symmetric")));
+                    }
+                }
+            }
+        }
+        let sum: f64 = weights.iter().sum();
+        if weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) || (sum - 1.0).abs() > 1e-6 {
+            return Err(LearnError::BadModel(format!(
+                "weights must be ≥ 0 and sum to 1 (they sum to {sum})"
+            )));
+        }
+        let weights = weights.iter().map(|w| w / sum).collect();
+        let mut g = Self { d, params: GmmParams { weights, means, covariances }, comps: Vec::new() };
+        g.refresh(0.0)?;
+        Ok(g)
+    }
+
+    /// Recomputes the Cholesky factors; `reg` names the regularisation in errors.
+    fn refresh(&mut self, reg: f64) -> Result<(), LearnError> {
+        let d = self.d;
+        self.comps.clear();
+        for (i, (w, cov)) in self.params.weights.iter().zip(&self.params.covariances).enumerate() {
+            let m = DMatrix::from_row_slice(d, d, cov);
+            let chol =
+                m.cholesky().ok_or(LearnError::NotPositiveDefinite { component: i, reg_covar: reg })?;
+            let l = chol.l();
+            let inv = l
+                .solve_lower_triangular(&DMatrix::identity(d, d))
+                .ok_or(LearnError::NotPositiveDefinite { component: i, reg_covar: reg })?;
+            let log_det_half: f64 = (0..d).map(|r| l[(r, r)].ln()).sum();
+            let row_major = |m: &DMatrix<f64>| (0..d * d).map(|t| m[(t / d, t % d)]).collect::<Vec<_>>();
+            self.comps.push(Component {
+                inv_chol: row_major(&inv),
+                log_norm: w.ln() - 0.5 * d as f64 * LN_2PI - log_det_half,
+                chol: row_major(&l),
+            });
+        }
+        Ok(())
+    }
+
+    /// Dimension d.
+    pub fn dim(&self) -> usize {
+        self.d
+    }
+    /// Components k.
+    pub fn k(&self) -> usize {
+        self.params.weights.len()
+    }
+    /// Weights π.
+    pub fn weights(&self) -> &[f64] {
+        &self.params.weights
+    }
+    /// Means μ.
+    pub fn means(&self) -> &[Vec<f64>] {
+        &self.params.means
+    }
+    /// Covariances Σ, row-major.
+    pub fn covariances(&self) -> &[Vec<f64>] {
+        &self.params.covariances
+    }
+    /// The parameters θ.
+    pub fn params(&self) -> &GmmParams {
+        &self.params
+    }
+    /// scikit-learn's `precisions_cholesky_[i]`: Wᵀ, upper triangular, row-major.
+    pub fn precision_cholesky(&self, i: usize) -> Vec<f64> {
+        let d = self.d;
+        (0..d * d).map(|t| self.comps[i].inv_chol[(t % d) * d + t / d]).collect()
+    }
+
+    /// Free parameters, as scikit-learn counts them for full covariances:
+    /// k·d(d+1)/2 + k·d + k − 1.
+    pub fn n_parameters(&self) -> usize {
+        let (k, d) = (self.k(), self.d);
+        k * d * (d + 1) / 2 + k * d + k - 1
+    }
+
+    /// ln π_i + ln N(x; μ_i, Σ_i) for every component, into `out`.
+    #[inline]
+    fn log_weighted(&self, x: &[f64], out: &mut [f64], diff: &mut [f64]) {
+        let d = self.d;
+        for (i, c) in self.comps.iter().enumerate() {
+            let mu = &self.params.means[i];
+            for j in 0..d {
+                diff[j] = x[j] - mu[j];
+            }
+            let mut q = 0.0;
+            for r in 0..d {
+                let w = &c.inv_chol[r * d..r * d + r + 1];
+                let mut z = 0.0;
+                for (s, ws) in w.iter().enumerate() {
+                    z += ws * diff[s];
+                }
+                q += z * z;
+            }
+            out[i] = c.log_norm - 0.5 * q;
+        }
+    }
+
+    fn check_data(&self, x: &[f64]) -> Result<usize, LearnError> {
+        check_data(x, self.d)
+    }
+
+    /// ln p(x) of every sample (scikit-learn's `score_samples`).
+    pub fn score_samples(&self, x: &[f64]) -> Result<Vec<f64>, LearnError> {
+        let n = self.check_data(x)?;
+        let (mut lw, mut diff) = (vec![0.0; self.k()], vec![0.0; self.d]);
+        Ok((0..n)
+            .map(|i| {
+                self.log_weighted(&x[i * self.d..(i + 1) * self.d], &mut lw, &mut diff);
+                log_sum_exp(&lw)
+            })
+            .collect())
+    }
+
+    /// Mean ln p(x) per sample (scikit-learn's `score`).
+    pub fn score(&self, x: &[f64]) -> Result<f64, LearnError> {
+        let s = self.score_samples(x)?;
+        Ok(s.iter().sum::<f64>() / s.len().max(1) as f64)
+    }
+
+    /// Responsibilities p(i | x) of every sample, row-major n × k (`predict_proba`).
+    pub fn predict_proba(&self, x: &[f64]) -> Result<Vec<f64>, LearnError> {
+        let n = self.check_data(x)?;
+        let k = self.k();
+        let mut out = vec![0.0; n * k];
+        let mut diff = vec![0.0; self.d];
+        for (i, row) in out.chunks_exact_mut(k).enumerate() {
+            self.log_weighted(&x[i * self.d..(i + 1) * self.d], row, &mut diff);
+            let l = log_sum_exp(row);
+            row.iter_mut().for_each(|v| *v = (*v - l).exp());
+        }
+        Ok(out)
+    }
+
+    /// The most responsible component of every sample (`predict`).
+    pub fn predict(&self, x: &[f64]) -> Result<Vec<usize>, LearnError> {
+        let k = self.k();
+        let p = self.predict_proba(x)?;
+        Ok(p.chunks_exact(k).map(|r| (0..k).max_by(|&a, &b| r[a].total_cmp(&r[b])).unwrap_or(0)).collect())
+    }
+
+    /// BIC = −2 ln L + p ln n on data `x`.
+    pub fn bic(&self, x: &[f64]) -> Result<f64, LearnError> {
+        let n = self.check_data(x)? as f64;
+        Ok(-2.0 * self.score(x)? * n + self.n_parameters() as f64 * n.ln())
+    }
+
+    /// AIC = −2 ln L + 2p on data `x`.
+    pub fn aic(&self, x: &[f64]) -> Result<f64, LearnError> {
+        let n = self.check_data(x)? as f64;
+        Ok(-2.0 * self.score(x)? * n + 2.0 * self.n_parameters() as f64)
+    }
+
+    /// `n` samples drawn from the mixture (row-major), reproducible for a seed.
+    pub fn sample(&self, n: usize, seed: u64) -> Vec<f64> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let d = self.d;
+        let mut out = Vec::with_capacity(n * d);
+        let mut z = vec![0.0; d];
+        for _ in 0..n {
+            let u: f64 = rng.random();
+            let mut acc = 0.0;
+            let mut c = self.k() - 1;
+            for (i, w) in self.params.weights.iter().enumerate() {
+                acc += w;
+                if u < acc {
+                    c = i;
+                    break;
+                }
+            }
+            for zj in z.iter_mut() {
+                *zj = standard_normal(&mut rng);
+            }
+            let l = &self.comps[c].chol;
+            for r in 0..d {
+                let v: f64 = (0..=r).map(|s| l[r * d + s] * z[s]).sum();
+                out.push(self.params.means[c][r] + v);
+            }
+        }
+        out
+    }
+
+    /// The mixture's mean Σ π_i μ_i.
+    pub fn mean(&self) -> Vec<f64> {
+        let mut m = vec![0.0; self.d];
+        for (w, mu) in self.params.weights.iter().zip(&self.params.means) {
+            for (a, b) in m.iter_mut().zip(mu) {
+                *a += w * b;
+            }
+        }
+        m
+    }
+
+    /// The mixture's covariance Σ π_i (Σ_i + μ_i μ_iᵀ) − μ μᵀ (moment matching), row-major.
+    pub fn covariance(&self) -> Vec<f64> {
+        let d = self.d;
+        let m = self.mean();
+        let mut c = vec![0.0; d * d];
+        for ((w, mu), cov) in self.params.weights.iter().zip(&self.params.means).zip(&self.params.covariances)
+        {
+            for r in 0..d {
+                for s in 0..d {
+                    c[r * d + s] += w * (cov[r * d + s] + (mu[r] - m[r]) * (mu[s] - m[s]));
+                }
+            }
+        }
+        c
+    }
+
+    /// Fits a mixture of `opts.k` components to `x` (n × d, row-major) by EM, keeping the best
+    /// of `opts.n_init` k-means starts (or one warm start).
+    pub fn fit(x: &[f64], d: usize, opts: &FitOptions) -> Result<(Gmm, FitReport), LearnError> {
+        opts.validate()?;
+        let n = check_data(x, d)?;
+        if n < opts.k {
+            return Err(LearnError::TooFewSamples { n, k: opts.k });
+        }
+        let starts = if opts.warm_start.is_some() { 1 } else { opts.n_init };
+        let mut best: Option<(Gmm, FitReport)> = None;
+        for start in 0..starts {
+            let fitted = fit_once(x, d, opts, start as u64)?;
+            if best.as_ref().is_none_or(|b| fitted.1.lower_bound > b.1.lower_bound) {
+                best = Some(fitted);
+            }
+        }
+        best.ok_or(LearnError::BadParameter { what: "n_init".into(), expected: "at least 1", value: 0.0 })
+    }
+}
+
+impl Gmm {
+    /// Updates θ after demonstrations were appended ("updated", paper Definition 2): one EM run
+    /// on all of `x`, started from this mixture. It saves the k-means initialisation and the
+    /// restarts (one EM run instead of `n_init`), and EM usually converges in fewer iterations
+    /// because the old θ is close to the new optimum. `opts.k` is ignored.
+    pub fn refit(&self, x: &[f64], opts: &FitOptions) -> Result<(Gmm, FitReport), LearnError> {
+        Gmm::fit(x, self.d, &FitOptions { k: self.k(), warm_start: Some(self.clone()), ..opts.clone() })
+    }
+}
+
+/// Checks that `x` holds whole finite samples of dimension `d`; returns n.
+pub(crate) fn check_data(x: &[f64], d: usize) -> Result<usize, LearnError> {
+    if d == 0 || x.is_empty() || !x.len().is_multiple_of(d) {
+        return Err(LearnError::BadShape { len: x.len(), d });
+    }
+    if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+        return Err(LearnError::NotFinite { row: i / d, col: i % d, value: x[i] });
+    }
+    Ok(x.len() / d)
+}
+
+/// ln Σ exp(v), stable.
+pub(crate) fn log_sum_exp(v: &[f64]) -> f64 {
+    let m = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if !m.is_finite() {
+        return m;
+    }
+    m + v.iter().map(|x| (x - m).exp()).sum::<f64>().ln()
+}
+
+fn standard_normal(rng: &mut impl Rng) -> f64 {
+    // Box–Muller.
+    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
+}
+
+/// The seed of one start: independent of which thread runs it.
+pub(crate) fn start_seed(seed: u64, k: usize, start: u64) -> u64 {
+    seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ start.wrapping_mul(0xD1B5_4A32_D192_ED03)
+}
+
+/// M-step: weights, means and covariances from responsibilities `resp` (n × k).
+fn m_step(x: &[f64], d: usize, resp: &[f64], k: usize, reg: f64) -> Result<Gmm, LearnError> {
+    let n = x.len() / d;
+    let mut nk = vec![10.0 * f64::EPSILON; k];
+    let mut means = vec![vec![0.0; d]; k];
+    for i in 0..n {
+        let xi = &x[i * d..(i + 1) * d];
+        for c in 0..k {
+            let r = resp[i * k + c];
+            nk[c] += r;
+            for (m, v) in means[c].iter_mut().zip(xi) {
+                *m += r * v;
+            }
+        }
+    }
+    for c in 0..k {
+        means[c].iter_mut().for_each(|m| *m /= nk[c]);
+    }
+    let mut covs = vec![vec![0.0; d * d]; k];
+    let mut diff = vec![0.0; d];
+    for i in 0..n {
+        let xi = &x[i * d..(i + 1) * d];
+        for c in 0..k {
+            let r = resp[i * k + c];
+            if r == 0.0 {
+                continue;
+            }
+            for j in 0..d {
+                diff[j] = xi[j] - means[c][j];
+            }
+            let cov = &mut covs[c];
+            for a in 0..d {
+                let ra = r * diff[a];
+                for b in 0..=a {
+                    cov[a * d + b] += ra * diff[b];
+                }
+            }
+        }
+    }
+    for c in 0..k {
+        let cov = &mut covs[c];
+        for a in 0..d {
+            for b in 0..=a {
+                let v = cov[a * d + b] / nk[c];
+                cov[a * d + b] = v;
+                cov[b * d + a] = v;
+            }
+            cov[a * d + a] += reg;
+        }
+    }
+    let total: f64 = nk.iter().sum();
+    let weights = nk.iter().map(|v| v / total).collect();
+    let mut g = Gmm { d, params: GmmParams { weights, means, covariances: covs }, comps: Vec::new() };
+    g.refresh(reg)?;
+    Ok(g)
+}
+
+/// E-step: responsibilities into `resp`; returns the mean log-likelihood per sample.
+fn e_step(g: &Gmm, x: &[f64], resp: &mut [f64]) -> f64 {
+    let (d, k) = (g.d, g.k());
+    let mut diff = vec![0.0; d];
+    let mut total = 0.0;
+    for (i, row) in resp.chunks_exact_mut(k).enumerate() {
+        g.log_weighted(&x[i * d..(i + 1) * d], row, &mut diff);
+        let l = log_sum_exp(row);
+        total += l;
+        row.iter_mut().for_each(|v| *v = (*v - l).exp());
+    }
+    total / (x.len() / d) as f64
+}
+
+fn fit_once(x: &[f64], d: usize, opts: &FitOptions, start: u64) -> Result<(Gmm, FitReport), LearnError> {
+    let n = x.len() / d;
+    let k = opts.k;
+    let mut resp = vec![0.0; n * k];
+    let mut g = match &opts.warm_start {
+        Some(w) if w.k() == k && w.dim() == d => w.clone(),
+        Some(w) => {
+            return Err(LearnError::BadModel(format!(
+                "warm start has k = {}, d = {}; the fit asks for k = {k}, d = {d}",
+                w.k(),
+                w.dim()
+            )));
+        }
+        None => {
+            let mut rng = ChaCha8Rng::seed_from_u64(start_seed(opts.seed, k, start));
+            let lloyd = if opts.init == Init::KMeans { 300 } else { 0 };
+            let labels = kmeans_labels(x, d, k, &mut rng, lloyd, 1e-4);
+            for (i, &l) in labels.iter().enumerate() {
+                resp[i * k + l] = 1.0;
+            }
+            m_step(x, d, &resp, k, opts.reg_covar)?
+        }
+    };
+    let mut lower = f64::NEG_INFINITY;
+    let mut converged = false;
+    let mut iterations = 0;
+    for it in 1..=opts.max_iter {
+        let prev = lower;
+        lower = e_step(&g, x, &mut resp);
+        g = m_step(x, d, &resp, k, opts.reg_covar)?;
+        iterations = it;
+        if (lower - prev).abs() < opts.tol {
+            converged = true;
+            break;
+        }
+    }
+    Ok((g, FitReport { converged, iterations, lower_bound: lower }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn two_blobs() -> Vec<f64> {
+        let g = Gmm::new(
+            vec![0.4, 0.6],
+            vec![vec![0.0, 0.0], vec![6.0, 3.0]],
+            vec![vec![1.0, 0.3, 0.3, 0.5], vec![0.7, -0.2, -0.2, 1.2]],
+        )
+        .unwrap();
+        g.sample(600, 11)
+    }
+
+    #[test]
+    fn density_of_a_standard_normal() {
+        let g = Gmm::new(vec![1.0], vec![vec![0.0, 0.0]], vec![vec![1.0, 0.0, 0.0, 1.0]]).unwrap();
+        let s = g.score_samples(&[0.0, 0.0, 1.0, 0.0]).unwrap();
+        assert!((s[0] + LN_2PI).abs() < 1e-12);
+        assert!((s[1] + LN_2PI + 0.5).abs() < 1e-12);
+        assert_eq!(g.n_parameters(), 5);
+    }
+
+    #[test]
+    fn em_recovers_two_blobs_and_is_deterministic() {
+        let x = two_blobs();
+        let (g, rep) = Gmm::fit(&x, 2, &FitOptions::new(2)).unwrap();
+        assert!(rep.converged);
+        let mut w = g.weights().to_vec();
+        w.sort_by(f64::total_cmp);
+        assert!((w[0] - 0.4).abs() < 0.06, "{w:?}");
+        let (g2, _) = Gmm::fit(&x, 2, &FitOptions::new(2)).unwrap();
+        assert_eq!(g, g2);
+        let p = g.predict_proba(&x[..20]).unwrap();
+        for r in p.chunks(2) {
+            assert!((r[0] + r[1] - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn bad_input_is_an_error_not_a_panic() {
+        let x = two_blobs();
+        assert!(matches!(
+            Gmm::fit(&x[..6], 2, &FitOptions::new(4)),
+            Err(LearnError::TooFewSamples { n: 3, k: 4 })
+        ));
+        let mut bad = x.clone();
+        bad[7] = f64::NAN;
+        assert!(matches!(
+            Gmm::fit(&bad, 2, &FitOptions::new(1)),
+            Err(LearnError::NotFinite { row: 3, col: 1, .. })
+        ));
+        assert!(matches!(Gmm::fit(&x[..5], 2, &FitOptions::new(1)), Err(LearnError::BadShape { .. })));
+        // Duplicated rows and a constant column: reg_covar keeps it well defined.
+        let dup: Vec<f64> = (0..40).flat_map(|i| [1.0, (i % 2) as f64]).collect();
+        let (g, _) = Gmm::fit(&dup, 2, &FitOptions::new(2)).unwrap();
+        assert!(g.score(&dup).unwrap().is_finite());
+        // Without it, a constant column is a Cholesky failure that names reg_covar.
+        let opts = FitOptions { reg_covar: 0.0, ..FitOptions::new(1) };
+        let e = Gmm::fit(&dup, 2, &opts).unwrap_err();
+        assert!(e.to_string().contains("reg_covar"), "{e}");
+    }
+
+    #[test]
+    fn serialises_and_validates() {
+        let g = Gmm::new(vec![1.0], vec![vec![1.0]], vec![vec![2.0]]).unwrap();
+        let json = serde_json::to_string(&g).unwrap();
+        let back: Gmm = serde_json::from_str(&json).unwrap();
+        assert_eq!(g, back);
+        assert!(
+            serde_json::from_str::<Gmm>(r#"{"weights":[1.0],"means":[[0.0]],"covariances":[[-1.0]]}"#)
+                .is_err()
+        );
+        assert!(Gmm::new(vec![0.5], vec![vec![0.0]], vec![vec![1.0]]).is_err());
+    }
+
+    #[test]
+    fn warm_refit_after_appending_data_matches_a_cold_fit() {
+        let x = two_blobs();
+        let half = &x[..x.len() / 2];
+        let (old, _) = Gmm::fit(half, 2, &FitOptions::new(2)).unwrap();
+        let (cold, _) = Gmm::fit(&x, 2, &FitOptions { tol: 1e-6, ..FitOptions::new(2) }).unwrap();
+        let (warm, rep) = old.refit(&x, &FitOptions { tol: 1e-6, ..FitOptions::new(2) }).unwrap();
+        assert!(rep.converged);
+        assert!((warm.score(&x).unwrap() - cold.score(&x).unwrap()).abs() < 1e-4);
+        let wrong = Gmm::fit(&x, 2, &FitOptions { warm_start: Some(old), ..FitOptions::new(3) });
+        assert!(matches!(wrong, Err(LearnError::BadModel(_))));
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(16))]
+        #[test]
+        fn em_never_lowers_the_likelihood(seed in 0u64..1000, k in 1usize..4) {
+            let x = two_blobs();
+            let n = x.len() / 2;
+            let mut resp = vec![0.0; n * k];
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let labels = kmeans_labels(&x, 2, k, &mut rng, 300, 1e-4);
+            for (i, &l) in labels.iter().enumerate() { resp[i * k + l] = 1.0; }
+            let mut g = m_step(&x, 2, &resp, k, 1e-6).unwrap();
+            let mut prev = f64::NEG_INFINITY;
+            for _ in 0..15 {
+                let l = e_step(&g, &x, &mut resp);
+                prop_assert!(l >= prev - 1e-9, "{} < {}", l, prev);
+                prev = l;
+                g = m_step(&x, 2, &resp, k, 1e-6).unwrap();
+            }
+        }
+
+        #[test]
+        fn bic_formula(k in 1usize..4) {
+            let x = two_blobs();
+            let (g, _) = Gmm::fit(&x, 2, &FitOptions { n_init: 1, ..FitOptions::new(k) }).unwrap();
+            let n = (x.len() / 2) as f64;
+            let ll = g.score(&x).unwrap() * n;
+            let p = (k * 3 + k * 2 + k - 1) as f64;
+            prop_assert!((g.bic(&x).unwrap() - (-2.0 * ll + p * n.ln())).abs() < 1e-6);
+            prop_assert!((g.aic(&x).unwrap() - (-2.0 * ll + 2.0 * p)).abs() < 1e-6);
+        }
+    }
+}
