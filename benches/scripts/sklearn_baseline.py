@@ -52,12 +52,15 @@ P = np.stack([XX.ravel(), YY.ravel()], axis=1)
 
 
 def numpy_grid():
+    # The quadratic form written out for 2-D: no einsum, one exp per cell and component.
+    x, y = P[:, 0], P[:, 1]
     dens = np.zeros(len(P))
     for k in range(len(w)):
-        inv = np.linalg.inv(cov[k])
-        d = P - mu[k]
-        q = np.einsum("ij,jk,ik->i", d, inv, d)
-        dens += w[k] * np.exp(-0.5 * q) / (2 * np.pi * np.sqrt(np.linalg.det(cov[k])))
+        (sxx, sxy), (_, syy) = cov[k]
+        det = sxx * syy - sxy * sxy
+        a, b, c2 = syy / det, -sxy / det, sxx / det
+        dx, dy = x - mu[k][0], y - mu[k][1]
+        dens += (w[k] / (2 * np.pi * np.sqrt(det))) * np.exp(-0.5 * (a * dx * dx + 2 * b * dx * dy + c2 * dy * dy))
     return dens
 
 

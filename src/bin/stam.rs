@@ -116,6 +116,15 @@ impl std::fmt::Display for BadInput {
 }
 impl std::error::Error for BadInput {}
 
+/// `println!` that returns the write error instead of panicking (a closed pipe, as in
+/// `stam … | head`, then ends the program quietly).
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($t)*)
+    }};
+}
+
 fn bad(e: impl std::fmt::Display) -> anyhow::Error {
     BadInput(e.to_string()).into()
 }
@@ -141,18 +150,20 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let problems = stam::movingai::read_scenarios(&scen, &grid).map_err(bad)?;
             let report = stam::movingai::run(&grid, &problems, tolerance);
             if json {
-                println!("{}", serde_json::to_string_pretty(&report)?);
+                say!("{}", serde_json::to_string_pretty(&report)?)?;
             } else {
-                println!("map        {}  ({}×{})", map.display(), grid.width(), grid.height());
-                println!("problems   {}", report.problems);
-                println!("matched    {} (|error| ≤ {})", report.matched, report.tolerance);
-                println!("max error  {:.3e}", report.max_abs_error);
-                println!(
+                say!("map        {}  ({}×{})", map.display(), grid.width(), grid.height())?;
+                say!("problems   {}", report.problems)?;
+                say!("matched    {} (|error| ≤ {})", report.matched, report.tolerance)?;
+                say!("max error  {:.3e}", report.max_abs_error)?;
+                say!(
                     "total      {:.1} ms   median {:.1} µs/problem   {} expansions",
-                    report.total_ms, report.median_us, report.expanded
-                );
+                    report.total_ms,
+                    report.median_us,
+                    report.expanded
+                )?;
                 for m in &report.mismatches {
-                    println!("  line {}: found {} expected {}", m.line, m.length, m.optimal);
+                    say!("  line {}: found {} expected {}", m.line, m.length, m.optimal)?;
                 }
             }
             Ok(if report.matched == report.problems { ExitCode::SUCCESS } else { ExitCode::from(1) })
@@ -184,25 +195,35 @@ fn learn(command: LearnCommand) -> Result<ExitCode> {
                     "file": file, "samples": x.len() / names.len(), "columns": names,
                     "candidates": sel.candidates, "chosen_k": sel.chosen_k, "seconds": secs,
                 });
-                println!("{}", serde_json::to_string_pretty(&v)?);
+                say!("{}", serde_json::to_string_pretty(&v)?)?;
             } else {
-                println!(
+                say!(
                     "{file}: {} samples of {} ({}), {:.2} s",
                     x.len() / names.len(),
                     names.len(),
                     names.join(", "),
                     secs
-                );
-                println!(
+                )?;
+                say!(
                     "{:>3} {:>14} {:>14} {:>12} {:>6} {:>10}",
-                    "k", "BIC", "AIC", "mean ln L", "iter", "converged"
-                );
+                    "k",
+                    "BIC",
+                    "AIC",
+                    "mean ln L",
+                    "iter",
+                    "converged"
+                )?;
                 for c in &sel.candidates {
                     let mark = if c.k == sel.chosen_k { " ← BIC" } else { "" };
-                    println!(
+                    say!(
                         "{:>3} {:>14.3} {:>14.3} {:>12.5} {:>6} {:>10}{mark}",
-                        c.k, c.bic, c.aic, c.mean_log_likelihood, c.iterations, c.converged
-                    );
+                        c.k,
+                        c.bic,
+                        c.aic,
+                        c.mean_log_likelihood,
+                        c.iterations,
+                        c.converged
+                    )?;
                 }
             }
             if let Some(path) = out {
@@ -211,7 +232,7 @@ fn learn(command: LearnCommand) -> Result<ExitCode> {
                 lib.insert(name, Signature::Learned(Learned { frame, columns: names, model: sel.model }));
                 lib.save(&path)?;
                 if !json {
-                    println!("wrote {}", path.display());
+                    say!("wrote {}", path.display())?;
                 }
             }
             Ok(ExitCode::SUCCESS)
@@ -268,17 +289,17 @@ fn learn(command: LearnCommand) -> Result<ExitCode> {
             let (mean, cov) = (cond.mean(), cond.covariance());
             if json {
                 let v = serde_json::json!({ "signature": sig, "columns": out_cols, "mean": mean, "covariance": cov, "components": cond.k() });
-                println!("{}", serde_json::to_string_pretty(&v)?);
+                say!("{}", serde_json::to_string_pretty(&v)?)?;
             } else {
                 let m = out_cols.len();
-                println!(
+                say!(
                     "{sig}: conditional of {} given {}",
                     out_cols.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", "),
                     given.join(", ")
-                );
+                )?;
                 for (r, c) in out_cols.iter().enumerate() {
                     let row: Vec<String> = (0..m).map(|s| format!("{:>11.5}", cov[r * m + s])).collect();
-                    println!("  {c:>16}  mean {:>11.5}   cov {}", mean[r], row.join(" "));
+                    say!("  {c:>16}  mean {:>11.5}   cov {}", mean[r], row.join(" "))?;
                 }
             }
             Ok(ExitCode::SUCCESS)

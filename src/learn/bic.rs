@@ -188,6 +188,24 @@ mod tests {
     }
 
     #[test]
+    fn results_do_not_depend_on_the_thread_count() {
+        let truth = Gmm::new(
+            vec![0.5, 0.5],
+            vec![vec![0.0, 0.0], vec![5.0, 1.0]],
+            vec![vec![1.0, 0.2, 0.2, 1.0], vec![0.5, 0.0, 0.0, 2.0]],
+        )
+        .unwrap();
+        let x = truth.sample(300, 9);
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| select_by_bic(&x, 2, 4, &FitOptions { seed: 3, ..FitOptions::new(1) }).unwrap())
+        };
+        let (one, two) = (run(1), run(2));
+        assert_eq!(one.candidates, two.candidates);
+        assert_eq!(one.model, two.model);
+    }
+
+    #[test]
     fn merging_keeps_the_far_cluster() {
         let g = Gmm::new(
             vec![0.3, 0.3, 0.4],

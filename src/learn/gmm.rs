@@ -449,73 +449,89 @@ pub(crate) fn start_seed(seed: u64, k: usize, start: u64) -> u64 {
     seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ start.wrapping_mul(0xD1B5_4A32_D192_ED03)
 }
 
-/// M-step: weights, means and covariances from responsibilities `resp` (n × k).
+/// Responsibilities below this are left out of the M-step's sums: their weight in a
+/// covariance is below 1e-14 of one sample's, far under `reg_covar`.
+const NEGLIGIBLE: f64 = 1e-14;
+
+/// M-step: weights, means and covariances from responsibilities `resp` (n × k), one component
+/// at a time over a packed lower triangle.
 fn m_step(x: &[f64], d: usize, resp: &[f64], k: usize, reg: f64) -> Result<Gmm, LearnError> {
     let n = x.len() / d;
-    let mut nk = vec![10.0 * f64::EPSILON; k];
-    let mut means = vec![vec![0.0; d]; k];
-    for i in 0..n {
-        let xi = &x[i * d..(i + 1) * d];
-        for c in 0..k {
-            let r = resp[i * k + c];
-            nk[c] += r;
-            for (m, v) in means[c].iter_mut().zip(xi) {
+    let mut weights = Vec::with_capacity(k);
+    let mut means = Vec::with_capacity(k);
+    let mut covs = Vec::with_capacity(k);
+    let mut diff = vec![0.0; d];
+    let mut packed = vec![0.0; d * (d + 1) / 2];
+    for c in 0..k {
+        let mut nk = 10.0 * f64::EPSILON;
+        let mut mean = vec![0.0; d];
+        for (xi, r) in x.chunks_exact(d).zip(resp.iter().skip(c).step_by(k)) {
+            if *r < NEGLIGIBLE {
+                continue;
+            }
+            nk += r;
+            for (m, v) in mean.iter_mut().zip(xi) {
                 *m += r * v;
             }
         }
-    }
-    for c in 0..k {
-        means[c].iter_mut().for_each(|m| *m /= nk[c]);
-    }
-    let mut covs = vec![vec![0.0; d * d]; k];
-    let mut diff = vec![0.0; d];
-    for i in 0..n {
-        let xi = &x[i * d..(i + 1) * d];
-        for c in 0..k {
-            let r = resp[i * k + c];
-            if r == 0.0 {
+        mean.iter_mut().for_each(|m| *m /= nk);
+        packed.fill(0.0);
+        for (xi, &r) in x.chunks_exact(d).zip(resp.iter().skip(c).step_by(k)) {
+            if r < NEGLIGIBLE {
                 continue;
             }
-            for j in 0..d {
-                diff[j] = xi[j] - means[c][j];
+            for ((df, v), m) in diff.iter_mut().zip(xi).zip(&mean) {
+                *df = v - m;
             }
-            let cov = &mut covs[c];
+            let mut t = 0;
             for a in 0..d {
                 let ra = r * diff[a];
-                for b in 0..=a {
-                    cov[a * d + b] += ra * diff[b];
+                for (p, db) in packed[t..t + a + 1].iter_mut().zip(&diff[..=a]) {
+                    *p += ra * db;
                 }
+                t += a + 1;
             }
         }
-    }
-    for c in 0..k {
-        let cov = &mut covs[c];
+        let mut cov = vec![0.0; d * d];
+        let mut t = 0;
         for a in 0..d {
             for b in 0..=a {
-                let v = cov[a * d + b] / nk[c];
+                let v = packed[t] / nk;
                 cov[a * d + b] = v;
                 cov[b * d + a] = v;
+                t += 1;
             }
             cov[a * d + a] += reg;
         }
+        weights.push(nk);
+        means.push(mean);
+        covs.push(cov);
     }
-    let total: f64 = nk.iter().sum();
-    let weights = nk.iter().map(|v| v / total).collect();
+    let total: f64 = weights.iter().sum();
+    weights.iter_mut().for_each(|w| *w /= total);
+    debug_assert_eq!(n, resp.len() / k);
     let mut g = Gmm { d, params: GmmParams { weights, means, covariances: covs }, comps: Vec::new() };
     g.refresh(reg)?;
     Ok(g)
 }
 
-/// E-step: responsibilities into `resp`; returns the mean log-likelihood per sample.
+/// E-step: responsibilities into `resp`; returns the mean log-likelihood per sample. One `exp`
+/// per sample and component: the log-sum-exp's terms are the unnormalised responsibilities.
 fn e_step(g: &Gmm, x: &[f64], resp: &mut [f64]) -> f64 {
     let (d, k) = (g.d, g.k());
     let mut diff = vec![0.0; d];
     let mut total = 0.0;
-    for (i, row) in resp.chunks_exact_mut(k).enumerate() {
-        g.log_weighted(&x[i * d..(i + 1) * d], row, &mut diff);
-        let l = log_sum_exp(row);
-        total += l;
-        row.iter_mut().for_each(|v| *v = (*v - l).exp());
+    for (xi, row) in x.chunks_exact(d).zip(resp.chunks_exact_mut(k)) {
+        g.log_weighted(xi, row, &mut diff);
+        let m = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let mut sum = 0.0;
+        for v in row.iter_mut() {
+            *v = (*v - m).exp();
+            sum += *v;
+        }
+        let inv = 1.0 / sum;
+        row.iter_mut().for_each(|v| *v *= inv);
+        total += m + sum.ln();
     }
     total / (x.len() / d) as f64
 }
@@ -667,6 +683,19 @@ mod tests {
                 prev = l;
                 g = m_step(&x, 2, &resp, k, 1e-6).unwrap();
             }
+        }
+
+        #[test]
+        fn responsibilities_sum_to_one(pts in proptest::collection::vec(-50.0f64..50.0, 2..40)) {
+            let x = two_blobs();
+            let (g, _) = Gmm::fit(&x, 2, &FitOptions { n_init: 1, ..FitOptions::new(3) }).unwrap();
+            let pts = &pts[..pts.len() / 2 * 2];
+            let p = g.predict_proba(pts).unwrap();
+            for r in p.chunks(3) {
+                prop_assert!(r.iter().all(|v| v.is_finite() && *v >= 0.0));
+                prop_assert!((r.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+            }
+            prop_assert!(g.score_samples(pts).unwrap().iter().all(|v| !v.is_nan()));
         }
 
         #[test]

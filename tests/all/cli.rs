@@ -1,0 +1,98 @@
+//! The `stam` binary: exit codes, messages that name the place, JSON fields.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn stam(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_stam")).args(args).output().expect("runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("stam-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d
+}
+
+fn write(dir: &Path, file: &str, text: &str) -> String {
+    let p = dir.join(file);
+    std::fs::write(&p, text).expect("write");
+    p.display().to_string()
+}
+
+/// 400 rows drawn from a known two-component mixture (a, b), plus a noise column c.
+fn csv() -> String {
+    let truth = stam::learn::Gmm::new(
+        vec![0.5, 0.5],
+        vec![vec![0.0, 0.0, 0.0], vec![6.0, 2.0, 0.0]],
+        vec![
+            vec![0.5, 0.1, 0.0, 0.1, 0.4, 0.0, 0.0, 0.0, 1.0],
+            vec![0.6, -0.1, 0.0, -0.1, 0.3, 0.0, 0.0, 0.0, 1.0],
+        ],
+    )
+    .expect("mixture");
+    let x = truth.sample(400, 1);
+    let mut s = String::from("a,b,c\n");
+    for r in x.chunks(3) {
+        s += &format!("{},{},{}\n", r[0], r[1], r[2]);
+    }
+    s
+}
+
+#[test]
+fn learn_fit_and_query_round_trip() {
+    let dir = scratch("fit");
+    let data = write(&dir, "d.csv", &csv());
+    let model = dir.join("m.ron").display().to_string();
+    let out = stam(&["learn", "fit", &data, "--columns", "a,b", "--k-max", "4", "--out", &model, "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(v["chosen_k"], 2);
+    let c = &v["candidates"][0];
+    for key in ["k", "bic", "aic", "mean_log_likelihood", "iterations", "converged"] {
+        assert!(!c[key].is_null(), "candidate lacks {key}");
+    }
+    let out = stam(&["learn", "query", &model, "--given", "a=6.0", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let q: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let mean = q["mean"][0].as_f64().expect("mean");
+    assert!((mean - 2.0).abs() < 0.5, "b given a = 6 is near 2: {mean}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_learning_input_exits_2_and_names_the_place() {
+    let dir = scratch("bad");
+    let cases = [
+        ("bad-number.csv", "a,b\n1,2\n3,x\n", vec![], "bad-number.csv:3:2"),
+        ("short-row.csv", "a,b\n1,2\n3\n", vec![], "short-row.csv:3:"),
+        ("nan.csv", "a,b\n1,2\n3,nan\n", vec![], "nan.csv:3:2"),
+        ("empty.csv", "", vec![], "empty.csv:1:1"),
+        ("columns.csv", "a,b\n1,2\n3,4\n", vec!["--columns", "a,zz"], "no column 'zz'"),
+        ("few.csv", "a,b\n1,2\n3,4\n", vec!["--k-max", "8"], "too few"),
+    ];
+    for (file, text, extra, want) in cases {
+        let p = write(&dir, file, text);
+        let mut args = vec!["learn", "fit", p.as_str()];
+        args.extend(extra);
+        let out = stam(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{file}: {err}");
+        assert!(err.contains(want), "{file}: '{err}' lacks '{want}'");
+        assert!(!err.contains("panicked"), "{file}: {err}");
+    }
+    let out = stam(&["learn", "fit", "/nonexistent/d.csv"]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = stam(&["learn", "fit", "x.csv", "--k-max", "many"]);
+    assert_eq!(out.status.code(), Some(2), "clap rejects bad numbers with 2");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn movingai_errors_name_the_line() {
+    let dir = scratch("mai");
+    let map = write(&dir, "m.map", "type octile\nheight 2\nwidth 3\nmap\n...\n.x.\n");
+    let out = stam(&["movingai", &map, &map]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("m.map:6:"));
+    std::fs::remove_dir_all(&dir).ok();
+}
