@@ -8,10 +8,11 @@
 //! - [`Frame::Absolute`]: the model is the paper's p(x_T, y_T, α_T, x_F, y_F, α_F); Gaussian
 //!   Mixture Regression conditions it on the target's pose and takes the (x_F, y_F) marginal.
 //!
-//! **Normalisation to [0, 1]:** the density divided by the mixture's density at the best of its
-//! component means (the mode for separated components, a close lower bound of it otherwise),
-//! clamped to 1. It does not depend on which areas the space has, so maps from different
-//! representations compare.
+//! **Normalisation to [0, 1]:** the density divided by its largest value over the areas of the
+//! map, so the best area scores 1 (all 0 if the density vanishes everywhere). Dividing by the
+//! mixture's own peak instead fails when a component is narrower than the areas: its peak falls
+//! between cell centres and no area comes near it. The whole map is computed when the
+//! affordance is prepared (row by row on a grid, area by area elsewhere).
 //!
 //! [`Learned::preferred_heading`] gives the heading to hold at a point: the conditional mean of
 //! the heading given the target's pose and the position.
@@ -109,17 +110,26 @@ impl Learned {
 }
 
 struct Eval {
-    density: Gmm,
-    inv_peak: f64,
+    values: Vec<f32>,
 }
 
 impl Evaluator for Eval {
-    fn value(&self, _a: AreaId, at: Point2) -> f32 {
-        let p = self.density.score_samples(&[at.x, at.y]).map_or(0.0, |s| s[0].exp());
-        (p * self.inv_peak).clamp(0.0, 1.0) as f32
+    fn value(&self, a: AreaId, _at: Point2) -> f32 {
+        self.values.get(a).copied().unwrap_or(0.0)
     }
-    fn fill(&self, space: &dyn Space, out: &mut [f32]) -> bool {
-        let Some(g) = space.as_grid() else { return false };
+    fn fill(&self, _space: &dyn Space, out: &mut [f32]) -> bool {
+        if out.len() != self.values.len() {
+            return false;
+        }
+        out.copy_from_slice(&self.values);
+        true
+    }
+}
+
+/// The density at every area: row by row on a grid, area by area elsewhere.
+fn densities(density: &Gmm, space: &dyn Space) -> Result<Vec<f64>, AffordanceError> {
+    let bad = |e: crate::learn::LearnError| AffordanceError::Learned(e.to_string());
+    if let Some(g) = space.as_grid() {
         let spec = GridSpec {
             x_min: g.origin().x,
             y_min: g.origin().y,
@@ -127,30 +137,27 @@ impl Evaluator for Eval {
             cols: g.width(),
             rows: g.height(),
         };
-        let mut dens = vec![0.0f64; out.len()];
-        if self.density.density_grid(&spec, &mut dens).is_err() {
-            return false;
-        }
-        for (o, p) in out.iter_mut().zip(&dens) {
-            *o = (p * self.inv_peak).clamp(0.0, 1.0) as f32;
-        }
-        true
+        let mut out = vec![0.0; space.len()];
+        density.density_grid(&spec, &mut out).map_err(bad)?;
+        return Ok(out);
     }
+    let pts: Vec<f64> = (0..space.len())
+        .flat_map(|a| {
+            let c = space.centre(a);
+            [c.x, c.y]
+        })
+        .collect();
+    Ok(density.score_samples(&pts).map_err(bad)?.into_iter().map(f64::exp).collect())
 }
 
 impl Affordance for Learned {
     fn prepare<'a>(&'a self, ctx: &Context<'a>) -> Result<Box<dyn Evaluator + 'a>, AffordanceError> {
         let target = ctx.target()?.pose;
         let density = self.position_density(target)?;
-        let at_means: Vec<f64> = density.means().concat();
-        let peak = density
-            .score_samples(&at_means)
-            .map_err(|e| AffordanceError::Learned(e.to_string()))?
-            .into_iter()
-            .fold(f64::NEG_INFINITY, f64::max)
-            .exp();
-        let inv_peak = if peak > 0.0 { 1.0 / peak } else { 0.0 };
-        Ok(Box::new(Eval { density, inv_peak }))
+        let d = densities(&density, ctx.space)?;
+        let max = d.iter().copied().fold(0.0, f64::max);
+        let inv = if max > 0.0 { 1.0 / max } else { 0.0 };
+        Ok(Box::new(Eval { values: d.iter().map(|v| (v * inv).clamp(0.0, 1.0) as f32).collect() }))
     }
 }
 
@@ -187,10 +194,13 @@ mod tests {
         let best = g.centre(m.argmax().unwrap());
         assert!((best.x + 1.5).abs() < 0.3 && best.y.abs() < 0.3, "best at {best:?}");
         assert!(m.iter().all(|v| (0.0..=1.0).contains(v)));
-        // The grid fast path equals the per-area values.
-        let ev = l.prepare(&ctx).unwrap();
+        assert_eq!(m[m.argmax().unwrap()], 1.0, "the best area scores 1");
+        // The grid fast path equals area-by-area evaluation of the same density.
+        let dens = l.position_density(s.entity("alice").unwrap().pose).unwrap();
+        let peak = m.argmax().unwrap();
+        let at = |a: usize| dens.score_samples(&[g.centre(a).x, g.centre(a).y]).unwrap()[0].exp();
         for a in (0..g.len()).step_by(997) {
-            assert!((ev.value(a, g.centre(a)) - m[a]).abs() < 1e-6);
+            assert!((at(a) / at(peak) - m[a] as f64).abs() < 1e-6);
         }
         let h = l.preferred_heading(s.entity("alice").unwrap().pose, best).unwrap();
         assert!(h.abs() < 0.2, "heading {h}");

@@ -9,8 +9,8 @@
 //!   on the circle: no jump at ±π.
 //! - [`Frame::Absolute`] is the paper's formulation, [x_T, y_T, α_T, x_F, y_F, α_F] with raw
 //!   angles. The joint density must cover every target position it will be queried at, so BIC
-//!   keeps asking for more components (past 8 on long demonstrations), and a heading near ±π is
-//!   split into two far-apart clusters, which breaks the regression there.
+//!   keeps asking for more components as demonstrations cover more of the map, and a heading
+//!   near ±π is split into two far-apart clusters, which breaks the regression there.
 
 use crate::geom::{Pose2, wrap_angle};
 use serde::{Deserialize, Serialize};

@@ -91,3 +91,49 @@ fn heuristics_are_consistent_on_every_backend() {
         }
     }
 }
+
+/// A learned signature runs through φ, the gain map and selection like a designed one, on the
+/// grid and on the graph derived from it, and both put the follower behind alice.
+#[test]
+fn learned_following_on_grid_and_graph() {
+    use stam::affordance::Learned;
+    use stam::learn::{FitOptions, Frame, Gmm, PoseFeatures};
+    // Demonstrations: 1.6 m behind the target (± a little), facing the same way.
+    let mut rows = Vec::new();
+    for i in 0..300 {
+        let t = i as f64;
+        let target = Pose2::new(2.0 + (t * 0.31).sin(), 2.0 + (t * 0.17).cos(), (t * 0.23).sin() * 3.0);
+        let p = target.to_world(Point2::new(-1.6 + 0.15 * (t * 1.9).sin(), 0.2 * (t * 2.9).cos()));
+        rows.extend(Frame::Target.features(target, Pose2::new(p.x, p.y, target.heading)));
+    }
+    let (model, _) = Gmm::fit(&rows, 4, &FitOptions::new(2)).expect("fit");
+    let learned = Learned {
+        frame: Some(Frame::Target),
+        columns: vec!["x".into(), "y".into(), "c".into(), "s".into()],
+        model,
+    };
+    let scene = stam::scenes::apartment(0.05).expect("scene");
+    let alice = scene.state.entity("alice").expect("alice").pose;
+    let inflation = Inflation::new(0.15, 0.6, 8.0).expect("inflation");
+    let grid = Arc::new(scene.grid.clone());
+    let gcost = costmap(&*grid, &inflation);
+    let topo = topo_from_grid(grid.clone(), 0.4, Some(&gcost)).expect("graph");
+    let tcost = costmap(&topo, &inflation);
+    let spaces: [(&dyn Space, &[f32]); 2] = [(&*grid, &gcost), (&topo, &tcost)];
+    for (space, cost) in spaces {
+        let mut c = Config::new(vec![Layer::new("learned", learned.clone())]);
+        c.select.threshold = 0.3;
+        let out = Stam::new(c)
+            .expect("config")
+            .tick(space, cost, &scene.state, &scene.task, scene.robot)
+            .expect("tick");
+        let goal = out.goal.expect("goal");
+        let local = alice.to_local(goal.pose.position());
+        assert!(
+            (local.x + 1.6).abs() < 0.45 && local.y.abs() < 0.45,
+            "{}: goal at {local:?} in alice's frame",
+            space.kind()
+        );
+        assert!(out.path.is_some());
+    }
+}
