@@ -3,6 +3,7 @@
 use crate::affordance::AffordanceError;
 use crate::compose::ComposeError;
 use crate::costmap::InflationError;
+use crate::formats::FormatError;
 use crate::gain::GainError;
 use crate::learn::LearnError;
 use crate::movingai::MovingAiError;
@@ -41,6 +42,9 @@ pub enum Error {
     /// Learning a signature.
     #[error(transparent)]
     Learn(#[from] LearnError),
+    /// A file of a known format (ROS map, YAML).
+    #[error(transparent)]
+    Format(#[from] FormatError),
     /// A MovingAI file.
     #[error(transparent)]
     MovingAi(#[from] MovingAiError),

@@ -34,10 +34,27 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Occupancy maps in the ROS map_server format.
+    Map {
+        #[command(subcommand)]
+        command: MapCommand,
+    },
     /// Learns signatures from demonstrations (Gaussian mixtures by EM, k by BIC, GMR queries).
     Learn {
         #[command(subcommand)]
         command: LearnCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum MapCommand {
+    /// Size, resolution and free / occupied / unknown counts of a map_server YAML + image.
+    Info {
+        /// The map's YAML file.
+        map: PathBuf,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
     },
 }
 
@@ -169,6 +186,32 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(if report.matched == report.problems { ExitCode::SUCCESS } else { ExitCode::from(1) })
         }
         Command::Learn { command } => learn(command),
+        Command::Map { command: MapCommand::Info { map, json } } => {
+            let m = stam::formats::rosmap::read(&map, stam::space::UnknownPolicy::Lethal).map_err(bad)?;
+            let c = stam::formats::rosmap::counts(&m.grid);
+            let (res, o) = (m.grid.resolution(), m.grid.origin());
+            if json {
+                let v = serde_json::json!({
+                    "map": map.display().to_string(), "image": m.image.display().to_string(),
+                    "width": c.width, "height": c.height, "resolution": res, "origin": [o.x, o.y],
+                    "free": c.free, "occupied": c.occupied, "unknown": c.unknown,
+                });
+                say!("{}", serde_json::to_string_pretty(&v)?)?;
+            } else {
+                say!(
+                    "{}: {}×{} cells at {res} m ({:.2} m × {:.2} m), origin ({}, {})",
+                    map.display(),
+                    c.width,
+                    c.height,
+                    c.width as f64 * res,
+                    c.height as f64 * res,
+                    o.x,
+                    o.y
+                )?;
+                say!("free {}   occupied {}   unknown {}", c.free, c.occupied, c.unknown)?;
+            }
+            Ok(ExitCode::SUCCESS)
+        }
     }
 }
 

@@ -5,6 +5,7 @@ mod cli;
 mod equivalence;
 mod learn_reference;
 mod movingai;
+mod rosmaps;
 mod scenes;
 
 use std::path::PathBuf;

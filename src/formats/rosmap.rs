@@ -1,0 +1,358 @@
+//! ROS `map_server` maps, read as nav2's `map_io` reads them, and written back.
+//!
+//! The YAML names the image (relative to the YAML), the resolution, the origin (the pose of the
+//! **lower-left** pixel), `negate` and the two thresholds; `mode` defaults to `trinary`. For each
+//! pixel, p = value / 255 (in f32, as nav2), occupancy = 1 − p (p with `negate`), and the cell is
+//! occupied if occupancy ≥ `occupied_thresh`, free if occupancy ≤ `free_thresh` (applied last),
+//! unknown otherwise. Image row 0 is the top of the map, so it becomes grid row height − 1.
+//!
+//! Read: binary (`P5`) and plain (`P2`) PGM with comments, 8 or 16 bits. Not read, with a clear
+//! error: `scale` and `raw` modes (stam's grid holds free / occupied / unknown), a rotated origin,
+//! other image formats.
+
+use super::{FormatError, from_yaml};
+use crate::geom::Point2;
+use crate::library::write_atomically;
+use crate::space::{GridSpace, Occupancy, Space, UnknownPolicy};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The map_server YAML.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MapYaml {
+    /// Image file, relative to the YAML.
+    pub image: String,
+    /// Metres per pixel.
+    pub resolution: f64,
+    /// Pose [x, y, yaw] of the lower-left pixel.
+    pub origin: Vec<f64>,
+    /// 1 (or true) when white is occupied.
+    #[serde(default)]
+    pub negate: Negate,
+    /// Occupancy at or above which a cell is occupied.
+    pub occupied_thresh: f64,
+    /// Occupancy at or below which a cell is free.
+    pub free_thresh: f64,
+    /// `trinary` (default), `scale` or `raw`.
+    #[serde(default)]
+    pub mode: Option<String>,
+}
+
+/// `negate` as 0 / 1 or false / true.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(untagged)]
+pub enum Negate {
+    /// 0 or 1.
+    Int(i64),
+    /// false or true.
+    Bool(bool),
+    /// Absent: 0.
+    #[default]
+    #[serde(skip)]
+    Absent,
+}
+
+impl Negate {
+    fn on(self) -> bool {
+        matches!(self, Negate::Int(1) | Negate::Bool(true))
+    }
+}
+
+/// A map read from disk.
+#[derive(Debug, Clone)]
+pub struct RosMap {
+    /// The grid.
+    pub grid: GridSpace,
+    /// The YAML as read.
+    pub yaml: MapYaml,
+    /// The image's path.
+    pub image: PathBuf,
+}
+
+/// Free / occupied / unknown counts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Counts {
+    /// Width in cells.
+    pub width: usize,
+    /// Height in cells.
+    pub height: usize,
+    /// Free cells.
+    pub free: usize,
+    /// Occupied cells.
+    pub occupied: usize,
+    /// Unknown cells.
+    pub unknown: usize,
+}
+
+/// Counts the cells of a grid by state.
+pub fn counts(grid: &GridSpace) -> Counts {
+    let c = |s: Occupancy| grid.cells().iter().filter(|&&x| x == s).count();
+    Counts {
+        width: grid.width(),
+        height: grid.height(),
+        free: c(Occupancy::Free),
+        occupied: c(Occupancy::Occupied),
+        unknown: c(Occupancy::Unknown),
+    }
+}
+
+/// Reads a map_server YAML and its image; unknown cells follow `unknown`.
+pub fn read(yaml_path: &Path, unknown: UnknownPolicy) -> Result<RosMap, FormatError> {
+    let file = yaml_path.display().to_string();
+    let text = std::fs::read_to_string(yaml_path)
+        .map_err(|e| FormatError::new(&file, format!("cannot read: {e}")))?;
+    let yaml: MapYaml = from_yaml(&text, &file)?;
+    let bad = |m: String| FormatError::new(&file, m);
+    if !(yaml.resolution.is_finite() && yaml.resolution > 0.0) {
+        return Err(bad(format!(
+            "resolution must be a positive number of metres per pixel, got {}",
+            yaml.resolution
+        )));
+    }
+    if yaml.origin.len() != 3 || yaml.origin.iter().any(|v| !v.is_finite()) {
+        return Err(bad(format!("origin must be [x, y, yaw] of finite numbers, got {:?}", yaml.origin)));
+    }
+    if yaml.origin[2] != 0.0 {
+        return Err(bad(format!(
+            "origin yaw {} is not supported: stam's grid is axis-aligned",
+            yaml.origin[2]
+        )));
+    }
+    for (what, v) in [("occupied_thresh", yaml.occupied_thresh), ("free_thresh", yaml.free_thresh)] {
+        if !(0.0..=1.0).contains(&v) {
+            return Err(bad(format!("{what} must be in [0, 1], got {v}")));
+        }
+    }
+    match yaml.mode.as_deref() {
+        None | Some("trinary") => {}
+        Some(m @ ("scale" | "raw")) => {
+            return Err(bad(format!(
+                "mode '{m}' is not supported: stam reads trinary maps (free / occupied / unknown)"
+            )));
+        }
+        Some(m) => return Err(bad(format!("mode must be trinary, scale or raw, got '{m}'"))),
+    }
+    let dir = yaml_path.parent().unwrap_or(Path::new("."));
+    let image = dir.join(&yaml.image);
+    let bytes = std::fs::read(&image).map_err(|e| {
+        FormatError::new(&file, format!("image '{}' (resolved to {}): {e}", yaml.image, image.display()))
+    })?;
+    let pgm = parse_pgm(&bytes, &image.display().to_string())?;
+    let (w, h) = (pgm.width, pgm.height);
+    let occ_t = yaml.occupied_thresh as f32;
+    let free_t = yaml.free_thresh as f32;
+    let negate = yaml.negate.on();
+    let mut cells = vec![Occupancy::Unknown; w * h];
+    for r in 0..h {
+        let j = h - 1 - r;
+        for i in 0..w {
+            let p = pgm.pixels[r * w + i] as f32 / pgm.maxval as f32;
+            let occ = if negate { p } else { 1.0 - p };
+            let mut c = Occupancy::Unknown;
+            if occ >= occ_t {
+                c = Occupancy::Occupied;
+            }
+            if occ <= free_t {
+                c = Occupancy::Free;
+            }
+            cells[j * w + i] = c;
+        }
+    }
+    let grid =
+        GridSpace::new(w, h, yaml.resolution, Point2::new(yaml.origin[0], yaml.origin[1]), cells, unknown)
+            .map_err(|e| bad(e.to_string()))?;
+    Ok(RosMap { grid, yaml, image })
+}
+
+struct Pgm {
+    width: usize,
+    height: usize,
+    maxval: u32,
+    pixels: Vec<u16>,
+}
+
+/// Parses a binary (P5) or plain (P2) PGM.
+fn parse_pgm(b: &[u8], file: &str) -> Result<Pgm, FormatError> {
+    let bad = |m: String| FormatError::new(file, m);
+    let mut pos = 0;
+    let token = |pos: &mut usize| -> Option<String> {
+        loop {
+            while *pos < b.len() && b[*pos].is_ascii_whitespace() {
+                *pos += 1;
+            }
+            if *pos < b.len() && b[*pos] == b'#' {
+                while *pos < b.len() && b[*pos] != b'\n' {
+                    *pos += 1;
+                }
+                continue;
+            }
+            break;
+        }
+        let start = *pos;
+        while *pos < b.len() && !b[*pos].is_ascii_whitespace() {
+            *pos += 1;
+        }
+        (*pos > start).then(|| String::from_utf8_lossy(&b[start..*pos]).into_owned())
+    };
+    let magic = token(&mut pos).ok_or_else(|| bad("empty file; expected a PGM image (P5 or P2)".into()))?;
+    if magic != "P5" && magic != "P2" {
+        return Err(bad(format!(
+            "'{magic}' is not a PGM image (expected P5 or P2); convert the map image to PGM"
+        )));
+    }
+    let num = |what: &str, pos: &mut usize| -> Result<u32, FormatError> {
+        let t = token(pos).ok_or_else(|| bad(format!("header ends before the {what}")))?;
+        t.parse::<u32>()
+            .ok()
+            .filter(|v| *v > 0)
+            .ok_or_else(|| bad(format!("{what} must be a positive whole number, found '{t}'")))
+    };
+    let width = num("width", &mut pos)? as usize;
+    let height = num("height", &mut pos)? as usize;
+    let maxval = num("maximum value", &mut pos)?;
+    if maxval > 65535 {
+        return Err(bad(format!("maximum value {maxval} is above 65535")));
+    }
+    let n = width.checked_mul(height).ok_or_else(|| bad("image too large".into()))?;
+    let pixels: Vec<u16> = if magic == "P5" {
+        pos += 1; // the single whitespace after maxval
+        let bpp = if maxval < 256 { 1 } else { 2 };
+        let need = n * bpp;
+        let have = b.len().saturating_sub(pos);
+        if have < need {
+            return Err(bad(format!(
+                "truncated: {width}×{height} pixels need {need} bytes of data, the file has {have}"
+            )));
+        }
+        let data = &b[pos..pos + need];
+        if bpp == 1 {
+            data.iter().map(|&v| v as u16).collect()
+        } else {
+            data.chunks(2).map(|c| u16::from_be_bytes([c[0], c[1]])).collect()
+        }
+    } else {
+        let mut v = Vec::with_capacity(n);
+        for k in 0..n {
+            let t =
+                token(&mut pos).ok_or_else(|| bad(format!("truncated: {n} pixels expected, {k} found")))?;
+            v.push(t.parse::<u16>().map_err(|_| bad(format!("pixel {k} is '{t}', not a number")))?);
+        }
+        v
+    };
+    if let Some(k) = pixels.iter().position(|&p| p as u32 > maxval) {
+        return Err(bad(format!("pixel {k} is {} above the maximum value {maxval}", pixels[k])));
+    }
+    Ok(Pgm { width, height, maxval, pixels })
+}
+
+/// Writes `values` (one per cell of `grid`, in [0, 1]) as a map_server map: `yaml_path` and a
+/// PGM beside it with the same stem. Pixel = round(255·value), so with `negate: 0` occupancy is
+/// 1 − value: high values are free, low values occupied (a nav2 keepout filter mask keeps the
+/// robot out of low-affordance areas). NaN is written as the unknown grey (205). Both files are
+/// written atomically.
+pub fn write(yaml_path: &Path, grid: &GridSpace, values: &[f32]) -> Result<(), FormatError> {
+    let file = yaml_path.display().to_string();
+    if values.len() != grid.len() {
+        return Err(FormatError::new(
+            &file,
+            format!("{} values for a grid of {} cells", values.len(), grid.len()),
+        ));
+    }
+    let stem =
+        yaml_path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "map".into());
+    let image_name = format!("{stem}.pgm");
+    let image = yaml_path.with_file_name(&image_name);
+    let (w, h) = (grid.width(), grid.height());
+    let mut bytes = format!("P5\n# CREATOR: stam {}\n{w} {h}\n255\n", env!("CARGO_PKG_VERSION")).into_bytes();
+    for r in 0..h {
+        let j = h - 1 - r;
+        for i in 0..w {
+            let v = values[j * w + i];
+            bytes.push(if v.is_nan() { 205 } else { (v.clamp(0.0, 1.0) * 255.0).round() as u8 });
+        }
+    }
+    let o = grid.origin();
+    let yaml = format!(
+        "image: {image_name}\nmode: trinary\nresolution: {}\norigin: [{}, {}, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n",
+        grid.resolution(),
+        o.x,
+        o.y
+    );
+    let io = |e: crate::library::LibraryError| FormatError::new(&file, e.to_string());
+    write_bytes_atomically(&image, &bytes).map_err(|e| FormatError::new(image.display().to_string(), e))?;
+    write_atomically(yaml_path, &yaml).map_err(io)
+}
+
+fn write_bytes_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    use std::io::Write;
+    let tmp = path.with_extension(format!("{}.tmp", std::process::id()));
+    let r = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if r.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    r.map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dir(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("stam-rosmap-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn reads_a_small_map_with_nav2_rules() {
+        let d = dir("small");
+        // 3 × 2 image: top row 0 (occupied), 205 (unknown at free_thresh 0.196), 254 (free).
+        let mut pgm = b"P5\n# a comment\n3 2\n255\n".to_vec();
+        pgm.extend_from_slice(&[0, 205, 254, 254, 254, 0]);
+        std::fs::write(d.join("m.pgm"), &pgm).unwrap();
+        std::fs::write(d.join("m.yaml"), "image: m.pgm\nresolution: 0.5\norigin: [-1.0, 2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n").unwrap();
+        let m = read(&d.join("m.yaml"), UnknownPolicy::Lethal).unwrap();
+        let g = &m.grid;
+        // Image row 0 is the top: grid row 1.
+        assert_eq!(g.cells()[g.id(0, 1)], Occupancy::Occupied);
+        assert_eq!(g.cells()[g.id(1, 1)], Occupancy::Unknown);
+        assert_eq!(g.cells()[g.id(2, 0)], Occupancy::Occupied);
+        let c = g.centre(g.id(0, 0));
+        assert_eq!((c.x, c.y), (-0.75, 2.25));
+        assert_eq!(counts(g), Counts { width: 3, height: 2, free: 3, occupied: 2, unknown: 1 });
+        // Round trip: write the free cells as 1, the rest as 0, read back.
+        let v: Vec<f32> = g.cells().iter().map(|&c| if c == Occupancy::Free { 1.0 } else { 0.0 }).collect();
+        write(&d.join("out.yaml"), g, &v).unwrap();
+        let back = read(&d.join("out.yaml"), UnknownPolicy::Lethal).unwrap();
+        assert_eq!(counts(&back.grid), Counts { width: 3, height: 2, free: 3, occupied: 3, unknown: 0 });
+        assert_eq!(back.grid.origin(), g.origin());
+        std::fs::remove_dir_all(&d).ok();
+    }
+
+    #[test]
+    fn bad_maps_say_what_and_where() {
+        let d = dir("bad");
+        let yaml = "image: m.pgm\nresolution: 0.5\norigin: [0.0, 0.0, 0.0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n";
+        std::fs::write(d.join("m.yaml"), yaml).unwrap();
+        let e = read(&d.join("m.yaml"), UnknownPolicy::Lethal).unwrap_err();
+        assert!(e.message.contains("image 'm.pgm'"), "{e}");
+        std::fs::write(d.join("m.pgm"), b"P5\n4 4\n255\n\x00\x00").unwrap();
+        let e = read(&d.join("m.yaml"), UnknownPolicy::Lethal).unwrap_err();
+        assert!(e.message.contains("truncated"), "{e}");
+        std::fs::write(d.join("m.pgm"), b"\x89PNG....").unwrap();
+        let e = read(&d.join("m.yaml"), UnknownPolicy::Lethal).unwrap_err();
+        assert!(e.message.contains("not a PGM"), "{e}");
+        std::fs::write(d.join("n.yaml"), "image: m.pgm\nresolution: fast\n").unwrap();
+        let e = read(&d.join("n.yaml"), UnknownPolicy::Lethal).unwrap_err();
+        assert!(e.line == 2, "{e}");
+        std::fs::write(d.join("s.yaml"), yaml.replace("free_thresh: 0.2", "free_thresh: 0.2\nmode: scale"))
+            .unwrap();
+        assert!(read(&d.join("s.yaml"), UnknownPolicy::Lethal).unwrap_err().message.contains("scale"));
+        std::fs::remove_dir_all(&d).ok();
+    }
+}

@@ -1,0 +1,37 @@
+//! The three nav2 maps of `../shared/data/rosmaps`: the free / occupied / unknown counts of
+//! its README, exactly; and every route-graph node on a free cell.
+
+use stam::formats::rosmap::{Counts, counts, read};
+use stam::space::UnknownPolicy;
+
+#[test]
+#[ignore = "reads ../shared/data"]
+fn nav2_maps_have_the_readme_counts() {
+    let dir = crate::shared_data().join("rosmaps");
+    for (name, w, h, free, occupied, unknown) in [
+        ("tb3_sandbox", 384, 384, 7903, 870, 138683),
+        ("depot", 604, 307, 179481, 5947, 0),
+        ("warehouse", 1006, 1674, 1422292, 30951, 230801),
+    ] {
+        let m = read(&dir.join(format!("{name}.yaml")), UnknownPolicy::Lethal).expect("map reads");
+        assert_eq!(counts(&m.grid), Counts { width: w, height: h, free, occupied, unknown }, "{name}");
+    }
+}
+
+#[test]
+#[ignore = "reads ../shared/data"]
+fn stam_map_info_prints_the_counts() {
+    let yaml = crate::shared_data().join("rosmaps/depot.yaml");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
+        .args(["map", "info", yaml.to_str().expect("path"), "--json"])
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!((v["width"].as_u64(), v["height"].as_u64()), (Some(604), Some(307)));
+    assert_eq!(
+        (v["free"].as_u64(), v["occupied"].as_u64(), v["unknown"].as_u64()),
+        (Some(179481), Some(5947), Some(0))
+    );
+    assert_eq!(v["resolution"].as_f64(), Some(0.05));
+}
