@@ -35,3 +35,20 @@ fn stam_map_info_prints_the_counts() {
     );
     assert_eq!(v["resolution"].as_f64(), Some(0.05));
 }
+
+#[test]
+#[ignore = "reads ../shared/data"]
+fn turtlebot3_urdfs() {
+    use stam::formats::urdf::read_footprint;
+    let dir = crate::shared_data().join("urdf");
+    // base_link: box 0.140 × 0.140 at x = −0.032 (the data README).
+    let f = read_footprint(&dir.join("turtlebot3_burger.urdf"), None).expect("burger reads");
+    assert_eq!(f.link, "base_link");
+    assert!((f.inscribed_radius - 0.038).abs() < 1e-9, "{f:?}");
+    assert!((f.circumscribed_radius - 0.102f64.hypot(0.07)).abs() < 1e-9, "{f:?}");
+    // The namespaced one still holds xacro: rejected, never a silently wrong link name.
+    let e = read_footprint(&dir.join("turtlebot3_burger_namespaced.urdf"), None).expect_err("xacro");
+    assert!(e.line > 0 && e.message.contains("xacro"), "{e}");
+    let e = read_footprint(&dir.join("turtlebot3_burger.urdf.xacro"), None).expect_err("xacro");
+    assert!(e.message.contains("xacro"), "{e}");
+}
