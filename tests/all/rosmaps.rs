@@ -52,3 +52,56 @@ fn turtlebot3_urdfs() {
     let e = read_footprint(&dir.join("turtlebot3_burger.urdf.xacro"), None).expect_err("xacro");
     assert!(e.message.contains("xacro"), "{e}");
 }
+
+#[test]
+#[ignore = "reads ../shared/data"]
+fn lcas_tmap2_maps() {
+    use stam::formats::tmap::read_tmap2;
+    use stam::space::Space;
+    let dir = crate::shared_data().join("tmap");
+    let (name, t) = read_tmap2(&dir.join("test.tmap2")).expect("test.tmap2 (with anchors) reads");
+    assert_eq!(name.as_deref(), Some("new_map"));
+    assert_eq!((t.len(), t.edge_count()), (2, 2));
+    let w2 = t.id_of("WayPoint2").expect("WayPoint2");
+    assert_eq!((t.centre(w2).x, t.centre(w2).y), (10.0, 10.0));
+    let (_, t) = read_tmap2(&dir.join("network_autogen.tmap2.yaml")).expect("field map reads");
+    assert_eq!((t.len(), t.edge_count()), (190, 437));
+    let mut actions = std::collections::BTreeMap::new();
+    let mut obstacle_free = 0;
+    for (_, _, _, l) in t.links() {
+        *actions.entry(l.action.clone().unwrap_or_default()).or_insert(0) += 1;
+        obstacle_free += usize::from(
+            l.properties.get("restrictions_runtime").map(String::as_str) == Some("obstacleFree_1"),
+        );
+    }
+    assert_eq!(actions.get("row_traversal"), Some(&296));
+    assert_eq!(actions.get("NavigateToPose"), Some(&89));
+    assert_eq!(actions.get("row_change"), Some(&52));
+    assert_eq!(obstacle_free, 324);
+    // The influence polygon locates points near a node to that node.
+    let n = 17;
+    let c = t.centre(n);
+    assert_eq!(t.locate(stam::geom::Point2::new(c.x + 0.05, c.y)), Some(n));
+}
+
+#[test]
+#[ignore = "reads ../shared/data"]
+fn nav2_route_graphs_sit_on_free_cells() {
+    use stam::formats::geojson::read_route_graph;
+    use stam::formats::rosmap::read;
+    use stam::space::Space;
+    let dir = crate::shared_data().join("rosmaps");
+    for (name, nodes, edges) in [("depot", 34, 78), ("warehouse", 96, 172)] {
+        let g = read_route_graph(&dir.join(format!("{name}_graph.geojson"))).expect("graph reads");
+        assert_eq!((g.len(), g.edge_count()), (nodes, edges), "{name}");
+        let map = read(&dir.join(format!("{name}.yaml")), UnknownPolicy::Lethal).expect("map");
+        for a in 0..g.len() {
+            let cell = map.grid.locate(g.centre(a)).expect("on the map");
+            assert!(map.grid.passable(cell), "{name}: node {} not on a free cell", g.place(a).name);
+        }
+        // Routing works on it.
+        let mut astar = stam::plan::AStar::new();
+        let path = astar.plan(&g, &stam::plan::PlanRequest::shortest(0, g.len() - 1)).expect("plans");
+        assert!(path.is_some(), "{name}: first and last node connected");
+    }
+}
