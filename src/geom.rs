@@ -8,6 +8,7 @@ use std::f64::consts::PI;
 
 /// A point (or vector) in the plane, metres.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Point2 {
     /// x, metres.
     pub x: f64,
@@ -77,6 +78,7 @@ impl std::ops::Add for Point2 {
 
 /// A planar pose: position and heading (radians, counter-clockwise from +x).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Pose2 {
     /// x, metres.
     pub x: f64,

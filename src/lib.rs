@@ -62,6 +62,7 @@ pub mod scenes;
 pub mod select;
 pub mod space;
 pub mod state;
+pub mod world;
 
 pub use error::Error;
 

@@ -36,6 +36,7 @@ pub enum Criterion {
 
 /// Selection parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct SelectParams {
     /// Smallest likelihood of an admissible area, in [0, 1].
     pub threshold: f32,

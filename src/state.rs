@@ -21,6 +21,7 @@ pub enum EntityKind {
 
 /// Something in the world with a pose.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Entity {
     /// Unique id, referenced by tasks.
     pub id: String,
@@ -69,6 +70,7 @@ pub enum TaskKind {
 
 /// A task τ: a kind and the entity it is about.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Task {
     /// Follow, approach, avoid.
     pub kind: TaskKind,

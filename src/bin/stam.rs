@@ -34,6 +34,30 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Checks a world file: syntax, fields, numbers and references.
+    Check {
+        /// The world (RON).
+        world: PathBuf,
+    },
+    /// Evaluates the world's tasks on its first space: goal, path, affordance maps.
+    Run {
+        /// The world (RON).
+        world: PathBuf,
+        /// Write every map of the run here (grid spaces: map_server YAML + PGM).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Evaluates the world's tasks on every space of the world, side by side.
+    Compare {
+        /// The world (RON).
+        world: PathBuf,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Occupancy maps in the ROS map_server format.
     Map {
         #[command(subcommand)]
@@ -186,6 +210,26 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(if report.matched == report.problems { ExitCode::SUCCESS } else { ExitCode::from(1) })
         }
         Command::Learn { command } => learn(command),
+        Command::Check { world } => {
+            let w = stam::world::load(&world).map_err(bad)?;
+            let spaces: Vec<String> = w
+                .spaces
+                .iter()
+                .map(|(n, b, _)| format!("{n} ({}, {} areas)", b.space().kind(), b.space().len()))
+                .collect();
+            say!(
+                "{}: world '{}' is valid: {}; {} entities, {} tasks, {} layers",
+                world.display(),
+                w.name,
+                spaces.join(", "),
+                w.state.entities().len(),
+                w.tasks.len(),
+                w.config.layers.len()
+            )?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Run { world, out, json } => run_world(&world, out.as_deref(), json, false),
+        Command::Compare { world, json } => run_world(&world, None, json, true),
         Command::Map { command: MapCommand::Info { map, json } } => {
             let m = stam::formats::rosmap::read(&map, stam::space::UnknownPolicy::Lethal).map_err(bad)?;
             let c = stam::formats::rosmap::counts(&m.grid);
@@ -213,6 +257,128 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+/// One task on one space, as reported.
+fn report(
+    w: &stam::world::World,
+    index: usize,
+    task: &stam::state::Task,
+) -> Result<(serde_json::Value, stam::pipeline::Outcome)> {
+    let t0 = std::time::Instant::now();
+    let out = w.tick(index, task)?;
+    let ms = t0.elapsed().as_secs_f64() * 1e3;
+    let (name, built, _) = &w.spaces[index];
+    let space = built.space();
+    let affordances: Vec<serde_json::Value> = out
+        .layers
+        .iter()
+        .map(|(n, m)| {
+            let s = m.summary();
+            serde_json::json!({ "name": n, "min": s.min, "max": s.max, "mean": s.mean })
+        })
+        .chain(std::iter::once({
+            let s = out.composed.summary();
+            serde_json::json!({ "name": "composed", "min": s.min, "max": s.max, "mean": s.mean })
+        }))
+        .collect();
+    let target = w.state.entity(&task.target).map(|e| e.pose.position());
+    let goal = match &out.goal {
+        Ok(g) => serde_json::json!({
+            "x": g.pose.x, "y": g.pose.y, "heading": g.pose.heading, "area": g.area,
+            "gain": g.gain, "likelihood": g.likelihood, "admissible": g.admissible,
+            "distance_to_target": target.map(|t| t.dist(g.pose.position())),
+        }),
+        Err(why) => serde_json::json!({ "none": why.to_string() }),
+    };
+    let path = out.path.as_ref().map(
+        |p| serde_json::json!({ "length": p.length, "mean_gain": p.mean_gain(&out.gain), "areas": p.areas }),
+    );
+    let v = serde_json::json!({
+        "space": name, "kind": space.kind(), "areas": space.len(),
+        "task": { "kind": format!("{:?}", task.kind), "target": task.target },
+        "goal": goal, "path": path, "affordances": affordances, "ms": ms,
+    });
+    Ok((v, out))
+}
+
+fn run_world(
+    path: &std::path::Path,
+    out_dir: Option<&std::path::Path>,
+    json: bool,
+    all_spaces: bool,
+) -> Result<ExitCode> {
+    let w = stam::world::load(path).map_err(bad)?;
+    let indices: Vec<usize> = if all_spaces { (0..w.spaces.len()).collect() } else { vec![0] };
+    let mut reports = Vec::new();
+    for task in &w.tasks {
+        for &i in &indices {
+            let (v, outcome) = report(&w, i, task)?;
+            if let (Some(dir), stam::world::Built::Grid(grid)) = (out_dir, &w.spaces[i].1) {
+                std::fs::create_dir_all(dir)?;
+                let write = |name: &str, values: &[f32]| -> Result<()> {
+                    let file = dir.join(format!("{}-{}-{name}.yaml", w.name, task.target));
+                    stam::formats::rosmap::write(&file, grid, values)?;
+                    Ok(())
+                };
+                for (n, m) in &outcome.layers {
+                    write(n, m)?;
+                }
+                write("composed", &outcome.composed)?;
+                write("gain", &outcome.gain)?;
+                let free: Vec<f32> = w.spaces[i].2.iter().map(|c| 1.0 - c).collect();
+                write("cost", &free)?;
+            }
+            reports.push(v);
+        }
+    }
+    if json {
+        let first = &reports[0];
+        let v = serde_json::json!({ "world": w.name, "goal": first["goal"], "path": first["path"], "affordances": first["affordances"], "runs": reports });
+        say!("{}", serde_json::to_string_pretty(&v)?)?;
+    } else {
+        say!("world '{}' ({})", w.name, path.display())?;
+        say!(
+            "{:<10} {:<12} {:>7} {:>18} {:>10} {:>10} {:>10} {:>9}",
+            "space",
+            "kind",
+            "areas",
+            "goal (x, y, θ)",
+            "to target",
+            "path (m)",
+            "mean gain",
+            "ms"
+        )?;
+        for r in &reports {
+            let g = &r["goal"];
+            let goal = if g["none"].is_string() {
+                format!("none: {}", g["none"].as_str().unwrap_or_default())
+            } else {
+                format!(
+                    "({:.2}, {:.2}, {:.2})",
+                    g["x"].as_f64().unwrap_or(f64::NAN),
+                    g["y"].as_f64().unwrap_or(f64::NAN),
+                    g["heading"].as_f64().unwrap_or(f64::NAN)
+                )
+            };
+            let num = |v: &serde_json::Value| v.as_f64().map_or("-".to_string(), |x| format!("{x:.2}"));
+            say!(
+                "{:<10} {:<12} {:>7} {:>18} {:>10} {:>10} {:>10} {:>9.2}",
+                r["space"].as_str().unwrap_or_default(),
+                r["kind"].as_str().unwrap_or_default(),
+                r["areas"].as_u64().unwrap_or(0),
+                goal,
+                num(&g["distance_to_target"]),
+                num(&r["path"]["length"]),
+                num(&r["path"]["mean_gain"]),
+                r["ms"].as_f64().unwrap_or(0.0)
+            )?;
+        }
+        if let Some(dir) = out_dir {
+            say!("maps written to {} (map_server YAML + PGM: white = 1, black = 0)", dir.display())?;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn learn(command: LearnCommand) -> Result<ExitCode> {

@@ -91,6 +91,7 @@ pub fn topo_from_grid(
 
 /// A room outline to lay over a grid.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RoomOutline {
     /// Unique name.
     pub name: String,

@@ -13,6 +13,7 @@ use std::collections::HashMap;
 
 /// A room.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Room {
     /// Unique name ("kitchen-1").
     pub name: String,
@@ -27,6 +28,7 @@ pub struct Room {
 
 /// A door between two rooms.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Door {
     /// The two rooms it joins, by name.
     pub rooms: (String, String),

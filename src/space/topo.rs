@@ -27,6 +27,7 @@ pub enum Influence {
 
 /// A node of the graph.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Place {
     /// Unique name.
     pub name: String,
@@ -69,6 +70,7 @@ impl Place {
 
 /// A directed edge.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
 pub struct Link {
     /// Length in metres; `None` takes the distance between the places.
     #[serde(default)]

@@ -1,0 +1,302 @@
+//! Worlds defined in RON files: the environment (one or more representations), the robot, the
+//! state s_E(t), the tasks, the a-module and the STAM configuration. `docs/world-format.md`
+//! has a commented example.
+//!
+//! [`load`] parses with `deny_unknown_fields` everywhere, then checks every number and every
+//! cross reference (a task's entity, a layer's signature, a derived space's grid, λ, radii).
+//! Every error names the file and the line:column: RON's own position for syntax and type errors,
+//! the first occurrence of the offending key or name for the checks that follow.
+
+pub mod schema;
+
+use crate::Error;
+use crate::costmap::Inflation;
+use crate::formats::FormatError;
+use crate::geom::Pose2;
+use crate::map::AreaMap;
+use crate::pipeline::{Config, Layer};
+use crate::space::{GridSpace, RoomSpace, Space, TopoSpace, rooms_from_grid, topo_from_grid};
+use crate::state::{Task, WorldState};
+use schema::{SpaceSpec, WorldFile};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// One built representation.
+#[derive(Debug, Clone)]
+pub enum Built {
+    /// An occupancy grid.
+    Grid(Arc<GridSpace>),
+    /// A topological graph.
+    Topo(TopoSpace),
+    /// Rooms.
+    Rooms(RoomSpace),
+}
+
+impl Built {
+    /// As a [`Space`].
+    pub fn space(&self) -> &dyn Space {
+        match self {
+            Built::Grid(g) => &**g,
+            Built::Topo(t) => t,
+            Built::Rooms(r) => r,
+        }
+    }
+}
+
+/// A loaded, checked world.
+#[derive(Clone)]
+pub struct World {
+    /// Name.
+    pub name: String,
+    /// The file it came from.
+    pub path: PathBuf,
+    /// The representations, in file order, with their names and cost maps.
+    pub spaces: Vec<(String, Built, AreaMap)>,
+    /// The robot's start pose.
+    pub robot: Pose2,
+    /// The robot's inflation (inscribed radius from the URDF or the given radius).
+    pub inflation: Inflation,
+    /// s_E(t).
+    pub state: WorldState,
+    /// The tasks τ(t).
+    pub tasks: Vec<Task>,
+    /// The STAM configuration.
+    pub config: Config,
+}
+
+/// The 1-based line and column of the first occurrence of `needle` in `text` outside `//`
+/// comments, or (0, 0).
+fn find(text: &str, needle: &str) -> (usize, usize) {
+    for (i, line) in text.lines().enumerate() {
+        // Cut a `//` comment that starts outside a string literal.
+        let mut in_str = false;
+        let mut code_end = line.len();
+        let b = line.as_bytes();
+        for k in 0..b.len() {
+            match b[k] {
+                b'"' if k == 0 || b[k - 1] != b'\\' => in_str = !in_str,
+                b'/' if !in_str && b.get(k + 1) == Some(&b'/') => {
+                    code_end = k;
+                    break;
+                }
+                _ => {}
+            }
+        }
+        if let Some(c) = line[..code_end].find(needle) {
+            return (i + 1, line[..c].chars().count() + 1);
+        }
+    }
+    (0, 0)
+}
+
+/// Loads and checks a world file.
+pub fn load(path: &Path) -> Result<World, FormatError> {
+    let file = path.display().to_string();
+    let text =
+        std::fs::read_to_string(path).map_err(|e| FormatError::new(&file, format!("cannot read: {e}")))?;
+    parse(&text, path)
+}
+
+/// [`load`] from text; `path` names the file and anchors relative paths.
+pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
+    let file = path.display().to_string();
+    let w: WorldFile = ron::from_str(text).map_err(|e| FormatError {
+        file: file.clone(),
+        line: e.position.line,
+        column: e.position.col,
+        message: e.code.to_string(),
+    })?;
+    // An error at the first occurrence of `needle`.
+    let at = |needle: &str, message: String| {
+        let (line, column) = find(text, needle);
+        FormatError { file: file.clone(), line, column, message }
+    };
+    let dir = path.parent().unwrap_or(Path::new("."));
+    if w.spaces.is_empty() {
+        return Err(at("spaces", "a world needs at least one space".into()));
+    }
+    // The robot.
+    let r = &w.robot;
+    if !r.pose.is_finite() {
+        return Err(at("robot", "robot pose must be finite".into()));
+    }
+    let inscribed = match (&r.urdf, r.radius) {
+        (_, Some(radius)) => {
+            if !(radius.is_finite() && radius >= 0.0) {
+                return Err(at(
+                    "radius",
+                    format!("robot radius must be a finite number ≥ 0 of metres, got {radius}"),
+                ));
+            }
+            radius
+        }
+        (Some(urdf), None) => {
+            crate::formats::urdf::read_footprint(&dir.join(urdf), r.link.as_deref())
+                .map_err(|e| at(&format!("\"{urdf}\""), format!("robot URDF: {e}")))?
+                .inscribed_radius
+        }
+        (None, None) => return Err(at("robot", "the robot needs a `urdf` or a `radius`".into())),
+    };
+    let inflation = Inflation::new(inscribed, r.inflation_radius.max(inscribed), r.cost_scaling_factor)
+        .map_err(|e| at("cost_scaling_factor", e.to_string()))?;
+    // The spaces, in order (derived spaces refer to earlier grids).
+    let mut spaces: Vec<(String, Built, AreaMap)> = Vec::new();
+    for spec in &w.spaces {
+        let name = spec.name().to_string();
+        if spaces.iter().any(|(n, ..)| *n == name) {
+            return Err(at(&format!("\"{name}\""), format!("two spaces are named '{name}'")));
+        }
+        let here = |m: String| at(&format!("\"{name}\""), format!("space '{name}': {m}"));
+        let grid_named = |g: &str| {
+            spaces.iter().find_map(|(n, b, _)| match b {
+                Built::Grid(grid) if n == g => Some(grid.clone()),
+                _ => None,
+            })
+        };
+        let built = match spec {
+            SpaceSpec::Grid { resolution, origin, rows, free, unknown, labels, .. } => {
+                let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
+                if refs.is_empty() {
+                    return Err(here("the grid has no rows".into()));
+                }
+                let mut g = GridSpace::from_ascii(&refs, *resolution, *origin, free, unknown)
+                    .map_err(|e| here(e.to_string()))?;
+                let cells = g.cells().to_vec();
+                g = GridSpace::new(g.width(), g.height(), g.resolution(), g.origin(), cells, r.unknown)
+                    .map_err(|e| here(e.to_string()))?;
+                for l in labels {
+                    g.label_polygon(&l.polygon, &l.label).map_err(|e| here(e.to_string()))?;
+                }
+                Built::Grid(Arc::new(g))
+            }
+            SpaceSpec::RosMap { yaml, labels, .. } => {
+                let mut m = crate::formats::rosmap::read(&dir.join(yaml), r.unknown)
+                    .map_err(|e| at(&format!("\"{yaml}\""), format!("space '{name}': {e}")))?;
+                for l in labels {
+                    m.grid.label_polygon(&l.polygon, &l.label).map_err(|e| here(e.to_string()))?;
+                }
+                Built::Grid(Arc::new(m.grid))
+            }
+            SpaceSpec::Topological { places, edges, .. } => {
+                let mut t = TopoSpace::new();
+                for p in places {
+                    t.add_place(p.clone())
+                        .map_err(|e| at(&format!("\"{}\"", p.name), format!("space '{name}': {e}")))?;
+                }
+                for e in edges {
+                    let add = |t: &mut TopoSpace, a: &str, b: &str| {
+                        t.add_link(a, b, e.link.clone())
+                            .map_err(|err| at(&format!("\"{}\"", e.to), format!("space '{name}': {err}")))
+                    };
+                    add(&mut t, &e.from, &e.to)?;
+                    if e.both_ways {
+                        add(&mut t, &e.to, &e.from)?;
+                    }
+                }
+                if t.is_empty() {
+                    return Err(here("the graph has no places".into()));
+                }
+                Built::Topo(t)
+            }
+            SpaceSpec::Rooms { rooms, doors, .. } => {
+                Built::Rooms(RoomSpace::new(rooms.clone(), doors.clone()).map_err(|e| here(e.to_string()))?)
+            }
+            SpaceSpec::GraphFromGrid { grid, spacing, .. } => {
+                let g = grid_named(grid).ok_or_else(|| here(format!("no grid named '{grid}' before it")))?;
+                let cost = crate::costmap::costmap(&*g, &inflation);
+                Built::Topo(topo_from_grid(g, *spacing, Some(&cost)).map_err(|e| here(e.to_string()))?)
+            }
+            SpaceSpec::RoomsFromGrid { grid, rooms, min_door_width, .. } => {
+                let g = grid_named(grid).ok_or_else(|| here(format!("no grid named '{grid}' before it")))?;
+                Built::Rooms(rooms_from_grid(&g, rooms, *min_door_width).map_err(|e| here(e.to_string()))?)
+            }
+        };
+        let cost = crate::costmap::costmap(built.space(), &inflation);
+        spaces.push((name, built, cost));
+    }
+    // The state and the tasks.
+    let state = WorldState::new(w.time, w.entities.clone(), w.tasks.clone()).map_err(|e| {
+        let needle = match &e {
+            crate::state::StateError::UnknownEntity { target, .. } => format!("\"{target}\""),
+            crate::state::StateError::NotFinite { id, .. } | crate::state::StateError::DuplicateId(id) => {
+                format!("\"{id}\"")
+            }
+            _ => "entities".into(),
+        };
+        at(&needle, e.to_string())
+    })?;
+    if w.tasks.is_empty() {
+        return Err(at("tasks", "a world needs at least one task".into()));
+    }
+    // The library and the layers.
+    for (n, s) in &w.library {
+        s.validate().map_err(|e| at(&format!("\"{n}\""), format!("signature '{n}': {e}")))?;
+    }
+    let mut layers = Vec::new();
+    for l in &w.layers {
+        let s = w.library.get(&l.signature).ok_or_else(|| {
+            let known: Vec<&str> = w.library.keys().map(String::as_str).collect();
+            at(
+                &format!("signature: \"{}\"", l.signature),
+                format!(
+                    "layer names unknown signature '{}' (the library has: {})",
+                    l.signature,
+                    known.join(", ")
+                ),
+            )
+        })?;
+        let mut layer = Layer::new(l.signature.clone(), s.clone());
+        layer.crop_below = l.crop_below;
+        layers.push(layer);
+    }
+    if layers.is_empty() {
+        return Err(at("layers", "a world needs at least one layer".into()));
+    }
+    let config = Config {
+        layers,
+        phi: w.phi.clone(),
+        unknown: 0.0,
+        lambda: w.lambda,
+        select: w.select,
+        gain_weight: w.gain_weight,
+    };
+    config.validate().map_err(|e: Error| {
+        let needle = match &e {
+            Error::Gain(_) => "lambda",
+            Error::Compose(_) => "phi",
+            Error::Select(_) => "select",
+            _ => "layers",
+        };
+        at(needle, e.to_string())
+    })?;
+    // The robot must start on every representation.
+    for (n, b, _) in &spaces {
+        if b.space().locate(r.pose.position()).is_none() {
+            return Err(at(
+                "pose",
+                format!("the robot at ({}, {}) is outside space '{n}'", r.pose.x, r.pose.y),
+            ));
+        }
+    }
+    Ok(World {
+        name: w.name,
+        path: path.to_path_buf(),
+        spaces,
+        robot: r.pose,
+        inflation,
+        state,
+        tasks: w.tasks,
+        config,
+    })
+}
+
+impl World {
+    /// One tick of the STAM for `task` over space `index`.
+    pub fn tick(&self, index: usize, task: &Task) -> Result<crate::pipeline::Outcome, Error> {
+        let (_, built, cost) = self.spaces.get(index).ok_or_else(|| {
+            Error::Parameter(format!("the world has {} spaces, not {}", self.spaces.len(), index + 1))
+        })?;
+        let mut stam = crate::pipeline::Stam::new(self.config.clone())?;
+        stam.tick(built.space(), cost, &self.state, task, self.robot)
+    }
+}

@@ -1,0 +1,226 @@
+//! The RON world file, as written. See `docs/world-format.md` for a commented example.
+
+use crate::compose::Phi;
+use crate::geom::{Point2, Pose2};
+use crate::library::Signature;
+use crate::select::SelectParams;
+use crate::space::{Door, Link, Place, Room, RoomOutline, UnknownPolicy};
+use crate::state::{Entity, Task};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// A whole world file: `World(…)`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "World")]
+pub struct WorldFile {
+    /// Name of the world.
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Time t of the state, seconds.
+    #[serde(default)]
+    pub time: f64,
+    /// The representations of the scene; the first is the one `stam run` uses.
+    pub spaces: Vec<SpaceSpec>,
+    /// The robot.
+    pub robot: RobotSpec,
+    /// People, robots and objects.
+    #[serde(default)]
+    pub entities: Vec<Entity>,
+    /// The tasks τ(t).
+    pub tasks: Vec<Task>,
+    /// The a-module: named signatures θ.
+    pub library: BTreeMap<String, Signature>,
+    /// The affordances A_E^i, by signature name.
+    pub layers: Vec<LayerSpec>,
+    /// φ.
+    #[serde(default)]
+    pub phi: Phi,
+    /// λ of the gain map.
+    #[serde(default = "default_lambda")]
+    pub lambda: f64,
+    /// Goal selection.
+    #[serde(default)]
+    pub select: SelectParams,
+    /// Weight w of lost gain in the planner.
+    #[serde(default = "default_gain_weight")]
+    pub gain_weight: f64,
+}
+
+fn default_lambda() -> f64 {
+    0.3
+}
+fn default_gain_weight() -> f64 {
+    2.0
+}
+
+/// One representation of the environment.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum SpaceSpec {
+    /// An occupancy grid drawn in text, top row first.
+    Grid {
+        /// Name, unique among the spaces.
+        name: String,
+        /// Metres per cell.
+        resolution: f64,
+        /// Lower-left corner.
+        #[serde(default)]
+        origin: Point2,
+        /// The rows, top first, all of one length.
+        rows: Vec<String>,
+        /// Characters that are free (default ".").
+        #[serde(default = "dot")]
+        free: String,
+        /// Characters that are unknown (default "?"); every other character is occupied.
+        #[serde(default = "question")]
+        unknown: String,
+        /// Semantic labels given to the cells inside polygons.
+        #[serde(default)]
+        labels: Vec<LabelSpec>,
+    },
+    /// A ROS map_server YAML (path relative to the world file).
+    RosMap {
+        /// Name.
+        name: String,
+        /// The YAML.
+        yaml: String,
+        /// Labels.
+        #[serde(default)]
+        labels: Vec<LabelSpec>,
+    },
+    /// A topological graph.
+    Topological {
+        /// Name.
+        name: String,
+        /// The places.
+        places: Vec<Place>,
+        /// The edges.
+        edges: Vec<EdgeSpec>,
+    },
+    /// Rooms and doors.
+    Rooms {
+        /// Name.
+        name: String,
+        /// The rooms.
+        rooms: Vec<Room>,
+        /// The doors.
+        doors: Vec<Door>,
+    },
+    /// A lattice graph derived from a grid of this world.
+    GraphFromGrid {
+        /// Name.
+        name: String,
+        /// The grid's name.
+        grid: String,
+        /// Lattice spacing, metres.
+        spacing: f64,
+    },
+    /// Rooms laid over a grid of this world, doors found in shared walls.
+    RoomsFromGrid {
+        /// Name.
+        name: String,
+        /// The grid's name.
+        grid: String,
+        /// The outlines.
+        rooms: Vec<RoomOutline>,
+        /// Smallest gap that counts as a door, metres.
+        #[serde(default = "door_width")]
+        min_door_width: f64,
+    },
+}
+
+fn dot() -> String {
+    ".".into()
+}
+fn question() -> String {
+    "?".into()
+}
+fn door_width() -> f64 {
+    0.6
+}
+
+impl SpaceSpec {
+    /// The space's name.
+    pub fn name(&self) -> &str {
+        match self {
+            SpaceSpec::Grid { name, .. }
+            | SpaceSpec::RosMap { name, .. }
+            | SpaceSpec::Topological { name, .. }
+            | SpaceSpec::Rooms { name, .. }
+            | SpaceSpec::GraphFromGrid { name, .. }
+            | SpaceSpec::RoomsFromGrid { name, .. } => name,
+        }
+    }
+}
+
+/// A label for the grid cells inside a polygon.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LabelSpec {
+    /// The label.
+    pub label: String,
+    /// The polygon.
+    pub polygon: Vec<Point2>,
+}
+
+/// A directed edge (or both directions).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EdgeSpec {
+    /// From place.
+    pub from: String,
+    /// To place.
+    pub to: String,
+    /// Add the reverse edge too.
+    #[serde(default)]
+    pub both_ways: bool,
+    /// Length, cost, action, properties.
+    #[serde(default)]
+    pub link: Link,
+}
+
+/// The robot.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    /// URDF file (relative to the world file) to take the footprint from.
+    #[serde(default)]
+    pub urdf: Option<String>,
+    /// The URDF link to use (default base_link, then base_footprint).
+    #[serde(default)]
+    pub link: Option<String>,
+    /// Inscribed radius, metres, when there is no URDF (or to override it).
+    #[serde(default)]
+    pub radius: Option<f64>,
+    /// Start pose.
+    pub pose: Pose2,
+    /// Inflation radius, metres.
+    #[serde(default = "inflation_radius")]
+    pub inflation_radius: f64,
+    /// costmap_2d `cost_scaling_factor`.
+    #[serde(default = "scaling")]
+    pub cost_scaling_factor: f64,
+    /// How unknown grid cells are treated.
+    #[serde(default)]
+    pub unknown: UnknownPolicy,
+}
+
+fn inflation_radius() -> f64 {
+    0.55
+}
+fn scaling() -> f64 {
+    10.0
+}
+
+/// A layer: a signature of the library, maybe a constraint.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayerSpec {
+    /// Name of the signature in `library`.
+    pub signature: String,
+    /// Crop areas where the layer is below this.
+    #[serde(default)]
+    pub crop_below: Option<f32>,
+}

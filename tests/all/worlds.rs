@@ -1,0 +1,91 @@
+//! The world files: every bundled world runs through the binary on every representation;
+//! every file in `tests/bad-worlds/` exits with code 2, without a panic, with its expected place
+//! and message. Each bad world's first line is `// expect: LINE: fragment`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn stam(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_stam")).args(args).current_dir(dir).output().expect("runs")
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn bundled_worlds_run_on_every_representation() {
+    for (world, spaces) in [("apartment", 3), ("office", 2), ("hospital", 1)] {
+        let file = format!("worlds/{world}.ron");
+        let out = stam(&["check", &file], &root());
+        assert!(out.status.success(), "{world}: {}", String::from_utf8_lossy(&out.stderr));
+        let out = stam(&["compare", &file, "--json"], &root());
+        assert!(out.status.success(), "{world}: {}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+        let runs = v["runs"].as_array().expect("runs");
+        assert!(runs.len() >= spaces, "{world}: {} runs", runs.len());
+        for r in runs {
+            let g = &r["goal"];
+            assert!(g["x"].is_number(), "{world}/{}: no goal: {}", r["space"], g);
+            assert!(r["path"]["length"].as_f64().is_some_and(|l| l > 0.0), "{world}/{}: no path", r["space"]);
+            for a in r["affordances"].as_array().expect("affordances") {
+                let (lo, hi) = (a["min"].as_f64().unwrap_or(-1.0), a["max"].as_f64().unwrap_or(2.0));
+                assert!((0.0..=1.0).contains(&lo) && (0.0..=1.0).contains(&hi), "{world}: {a}");
+            }
+        }
+        // The first task's goal is at a following distance from its target on the main space.
+        let d = v["goal"]["distance_to_target"].as_f64().expect("distance");
+        assert!((0.8..=3.2).contains(&d), "{world}: goal {d} m from the target");
+    }
+}
+
+#[test]
+fn run_writes_maps_for_nav2() {
+    let dir = std::env::temp_dir().join(format!("stam-run-{}", std::process::id()));
+    let out = stam(&["run", "worlds/apartment.ron", "--out", dir.to_str().expect("path")], &root());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let gain = stam::formats::rosmap::read(
+        &dir.join("apartment-alice-gain.yaml"),
+        stam::space::UnknownPolicy::Lethal,
+    )
+    .expect("the exported gain map reads back as a map_server map");
+    assert_eq!((gain.grid.width(), gain.grid.height()), (120, 80));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+fn expectation(text: &str) -> (usize, String) {
+    let first = text.lines().next().unwrap_or_default();
+    let rest = first.strip_prefix("// expect: ").expect("first line is // expect: LINE: fragment");
+    let (line, fragment) = rest.split_once(": ").expect("LINE: fragment");
+    (line.parse().expect("line number"), fragment.to_string())
+}
+
+#[test]
+fn bad_worlds_exit_2_with_the_place_and_the_reason() {
+    let dir = root().join("tests/bad-worlds");
+    let mut n = 0;
+    let mut files: Vec<_> =
+        std::fs::read_dir(&dir).expect("folder").filter_map(|e| e.ok()).map(|e| e.path()).collect();
+    files.sort();
+    for p in files.iter().filter(|p| p.extension().is_some_and(|e| e == "ron")) {
+        let name = p.file_name().and_then(|n| n.to_str()).expect("name");
+        let (line, fragment) = expectation(&std::fs::read_to_string(p).expect("read"));
+        let out = stam(&["check", name], &dir);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(!err.contains("panicked"), "{name}: {err}");
+        assert!(err.contains(&format!("{name}:{line}:")), "{name}: expected line {line} in '{err}'");
+        assert!(err.contains(&fragment), "{name}: expected '{fragment}' in '{err}'");
+        n += 1;
+    }
+    assert!(n >= 15, "only {n} bad worlds");
+}
+
+#[test]
+#[ignore = "reads ../shared/data"]
+fn namespaced_urdf_is_rejected_as_xacro() {
+    let out = stam(&["check", "namespaced-urdf.ron"], &root().join("tests/bad-worlds"));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(err.contains("unexpanded xacro") && err.contains("turtlebot3_burger_namespaced.urdf:"), "{err}");
+}
