@@ -58,6 +58,8 @@ pub mod map;
 pub mod movingai;
 pub mod pipeline;
 pub mod plan;
+#[cfg(feature = "render")]
+pub mod render;
 pub mod scenes;
 pub mod select;
 pub mod space;

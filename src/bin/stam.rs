@@ -43,7 +43,7 @@ enum Command {
     Run {
         /// The world (RON).
         world: PathBuf,
-        /// Write every map of the run here (grid spaces: map_server YAML + PGM).
+        /// Write every map of the run here: PNG pictures, and map_server YAML + PGM for grids.
         #[arg(long)]
         out: Option<PathBuf>,
         /// Print as JSON.
@@ -54,6 +54,9 @@ enum Command {
     Compare {
         /// The world (RON).
         world: PathBuf,
+        /// Write the composed A_E and the gain map of every space here, as PNG.
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// Print as JSON.
         #[arg(long)]
         json: bool,
@@ -229,7 +232,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Run { world, out, json } => run_world(&world, out.as_deref(), json, false),
-        Command::Compare { world, json } => run_world(&world, None, json, true),
+        Command::Compare { world, out, json } => run_world(&world, out.as_deref(), json, true),
         Command::Map { command: MapCommand::Info { map, json } } => {
             let m = stam::formats::rosmap::read(&map, stam::space::UnknownPolicy::Lethal).map_err(bad)?;
             let c = stam::formats::rosmap::counts(&m.grid);
@@ -314,20 +317,39 @@ fn run_world(
     for task in &w.tasks {
         for &i in &indices {
             let (v, outcome) = report(&w, i, task)?;
-            if let (Some(dir), stam::world::Built::Grid(grid)) = (out_dir, &w.spaces[i].1) {
+            if let Some(dir) = out_dir {
                 std::fs::create_dir_all(dir)?;
-                let write = |name: &str, values: &[f32]| -> Result<()> {
-                    let file = dir.join(format!("{}-{}-{name}.yaml", w.name, task.target));
-                    stam::formats::rosmap::write(&file, grid, values)?;
-                    Ok(())
+                let (space_name, built, cost) = &w.spaces[i];
+                let stem = format!("{}-{}-{}", w.name, task.target, space_name);
+                let goal = outcome.goal.as_ref().ok().map(|g| g.pose);
+                let path_areas = outcome.path.as_ref().map(|p| p.areas.clone()).unwrap_or_default();
+                let overlay = stam::render::Overlay {
+                    state: Some(&w.state),
+                    robot: Some(w.robot),
+                    goal,
+                    path: &path_areas,
                 };
-                for (n, m) in &outcome.layers {
-                    write(n, m)?;
+                let mut maps: Vec<(String, Vec<f32>)> = Vec::new();
+                if !all_spaces {
+                    maps.extend(outcome.layers.iter().map(|(n, m)| (n.clone(), m.to_vec())));
+                    maps.push(("cost".into(), cost.to_vec()));
                 }
-                write("composed", &outcome.composed)?;
-                write("gain", &outcome.gain)?;
-                let free: Vec<f32> = w.spaces[i].2.iter().map(|c| 1.0 - c).collect();
-                write("cost", &free)?;
+                maps.push(("composed".into(), outcome.composed.to_vec()));
+                maps.push(("gain".into(), outcome.gain.to_vec()));
+                for (n, values) in &maps {
+                    let title = format!("{} — {n} ({}, {})", w.name, space_name, built.space().kind());
+                    stam::render::draw_map(
+                        &dir.join(format!("{stem}-{n}.png")),
+                        &title,
+                        built,
+                        values,
+                        Some(cost),
+                        &overlay,
+                    )?;
+                    if let stam::world::Built::Grid(grid) = built {
+                        stam::formats::rosmap::write(&dir.join(format!("{stem}-{n}.yaml")), grid, values)?;
+                    }
+                }
             }
             reports.push(v);
         }
@@ -375,7 +397,10 @@ fn run_world(
             )?;
         }
         if let Some(dir) = out_dir {
-            say!("maps written to {} (map_server YAML + PGM: white = 1, black = 0)", dir.display())?;
+            say!(
+                "pictures written to {} (PNG; grids also as map_server YAML + PGM, white = 1)",
+                dir.display()
+            )?;
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -389,9 +389,11 @@ impl Space for GridSpace {
     }
 
     /// Amanatides–Woo traversal of every cell the segment touches; blocked by any
-    /// untraversable cell. Off-map points are not visible.
+    /// untraversable cell. The walk ends where the segment does (its parameter reaches 1), not
+    /// at "the end point's cell": an end point on a cell boundary belongs to several cells.
+    /// Off-map points are not visible.
     fn line_of_sight(&self, from: Point2, to: Point2) -> bool {
-        let (Some((mut i, mut j)), Some((ti, tj))) = (self.cell_of(from), self.cell_of(to)) else {
+        let (Some((mut i, mut j)), Some(_)) = (self.cell_of(from), self.cell_of(to)) else {
             return false;
         };
         let res = self.resolution;
@@ -406,13 +408,14 @@ impl Space for GridSpace {
         let next_y = if dy > 0.0 { (j as f64 + 1.0 - gy) * res } else { (gy - j as f64) * res };
         let mut t_max_x = if dx != 0.0 { next_x / dx.abs() } else { f64::INFINITY };
         let mut t_max_y = if dy != 0.0 { next_y / dy.abs() } else { f64::INFINITY };
-        let max_steps = self.width + self.height + 2;
+        const END: f64 = 1.0 - 1e-9;
+        let max_steps = 2 * (self.width + self.height) + 4;
         for _ in 0..max_steps {
             if !self.passable[self.id(i, j)] {
                 return false;
             }
-            if i == ti && j == tj {
-                return true;
+            if t_max_x.min(t_max_y) >= END {
+                return true; // the segment ends in this cell
             }
             let tie = (t_max_x - t_max_y).abs() <= 1e-9 * t_max_x.abs().max(t_max_y.abs()).max(1e-300);
             if tie && t_max_x.is_finite() && t_max_y.is_finite() {
@@ -564,6 +567,22 @@ mod tests {
         assert!(!g.line_of_sight(a, b));
         assert!(g.line_of_sight(g.centre(g.id(0, 0)), g.centre(g.id(4, 0))));
         assert!(g.line_of_sight(b, b));
+    }
+
+    /// Regression: a target standing exactly on a cell corner (4.5, 2.6 at 0.1 m) was visible
+    /// from two quadrants only, because the walk waited for "the target's cell".
+    #[test]
+    fn line_of_sight_to_a_point_on_a_cell_corner_from_every_quadrant() {
+        let row = ".".repeat(120);
+        let rows: Vec<&str> = (0..80).map(|_| row.as_str()).collect();
+        let g = GridSpace::from_ascii(&rows, 0.1, Point2::default(), ".", "").unwrap();
+        let target = Point2::new(4.5, 2.6);
+        for (x, y) in
+            [(3.05, 3.05), (6.05, 3.05), (3.05, 1.05), (6.05, 1.05), (4.5, 5.0), (1.0, 2.6), (4.53, 2.63)]
+        {
+            assert!(g.line_of_sight(Point2::new(x, y), target), "from ({x}, {y})");
+            assert!(g.line_of_sight(target, Point2::new(x, y)), "to ({x}, {y})");
+        }
     }
 
     #[test]

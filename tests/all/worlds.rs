@@ -45,7 +45,7 @@ fn run_writes_maps_for_nav2() {
     let out = stam(&["run", "worlds/apartment.ron", "--out", dir.to_str().expect("path")], &root());
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let gain = stam::formats::rosmap::read(
-        &dir.join("apartment-alice-gain.yaml"),
+        &dir.join("apartment-alice-grid-gain.yaml"),
         stam::space::UnknownPolicy::Lethal,
     )
     .expect("the exported gain map reads back as a map_server map");
@@ -88,4 +88,25 @@ fn namespaced_urdf_is_rejected_as_xacro() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2));
     assert!(err.contains("unexpanded xacro") && err.contains("turtlebot3_burger_namespaced.urdf:"), "{err}");
+}
+
+#[test]
+fn pictures_render_on_every_representation() {
+    let dir = std::env::temp_dir().join(format!("stam-png-{}", std::process::id()));
+    for world in ["apartment", "hospital"] {
+        let out =
+            stam(&["compare", &format!("worlds/{world}.ron"), "--out", dir.to_str().expect("path")], &root());
+        assert!(out.status.success(), "{world}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let mut pngs = 0;
+    for e in std::fs::read_dir(&dir).expect("out dir").filter_map(|e| e.ok()) {
+        if e.path().extension().is_some_and(|x| x == "png") {
+            let bytes = std::fs::read(e.path()).expect("read");
+            assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n") && bytes.len() > 10_000, "{:?}", e.path());
+            pngs += 1;
+        }
+    }
+    // apartment: grid, graph, rooms × (composed, gain); hospital: 2 tasks × (composed, gain).
+    assert_eq!(pngs, 10);
+    std::fs::remove_dir_all(&dir).ok();
 }

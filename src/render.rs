@@ -1,0 +1,254 @@
+//! Pictures of affordance, cost and gain maps (feature `render`): PNG, drawn with plotters and
+//! an embedded DejaVu Sans, so no system font library is needed.
+//!
+//! A map is coloured with viridis (0 dark blue, 1 yellow) over its representation: grid cells
+//! (averaged into blocks of at most 400 × 400 for big maps; obstacles dark grey), room polygons,
+//! or graph places (discs) with their edges. On top: the path (white), the people (red, with a
+//! heading tick), the robot (blue) and the goal (green, facing its heading); a colour bar on
+//! the right; axes in metres.
+
+use crate::geom::{Point2, Pose2};
+use crate::space::{Space, is_lethal};
+use crate::state::{EntityKind, WorldState};
+use crate::world::Built;
+use plotters::prelude::*;
+use plotters::style::colors::colormaps::ViridisRGB;
+use std::path::Path;
+use std::sync::Once;
+
+/// A picture could not be drawn or written.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{path}: cannot draw the picture: {message}")]
+pub struct RenderError {
+    /// The file.
+    pub path: String,
+    /// What failed.
+    pub message: String,
+}
+
+/// What to draw over the map.
+#[derive(Debug, Clone, Default)]
+pub struct Overlay<'a> {
+    /// People, robots, objects.
+    pub state: Option<&'a WorldState>,
+    /// The robot.
+    pub robot: Option<Pose2>,
+    /// The goal β.
+    pub goal: Option<Pose2>,
+    /// The path's areas.
+    pub path: &'a [usize],
+}
+
+static FONT: Once = Once::new();
+
+fn font() {
+    FONT.call_once(|| {
+        // Registering the embedded font cannot fail for a valid TTF; a failure only costs text.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+    });
+}
+
+fn colour(v: f32) -> RGBColor {
+    if v.is_nan() { RGBColor(200, 200, 200) } else { ViridisRGB::get_color(v.clamp(0.0, 1.0)) }
+}
+
+/// Draws `values` (one per area, in [0, 1]) over `space` into the PNG `path`, `cost` marking
+/// obstacles on grids.
+pub fn draw_map(
+    path: &Path,
+    title: &str,
+    built: &Built,
+    values: &[f32],
+    cost: Option<&[f32]>,
+    overlay: &Overlay,
+) -> Result<(), RenderError> {
+    let err =
+        |e: &dyn std::fmt::Display| RenderError { path: path.display().to_string(), message: e.to_string() };
+    font();
+    let space = built.space();
+    if values.len() != space.len() {
+        return Err(err(&format!("{} values for {} areas", values.len(), space.len())));
+    }
+    let (mut lo, mut hi) = space.bounds();
+    if let Built::Topo(_) | Built::Rooms(_) = built {
+        // Centres only: leave room for the discs and polygons.
+        let pad = 1.5;
+        lo = Point2::new(lo.x - pad, lo.y - pad);
+        hi = Point2::new(hi.x + pad, hi.y + pad);
+    }
+    if let Built::Rooms(r) = built {
+        for room in r.rooms() {
+            for p in &room.polygon {
+                lo = Point2::new(lo.x.min(p.x), lo.y.min(p.y));
+                hi = Point2::new(hi.x.max(p.x), hi.y.max(p.y));
+            }
+        }
+    }
+    let (wm, hm) = ((hi.x - lo.x).max(1e-6), (hi.y - lo.y).max(1e-6));
+    let plot_w = 800u32;
+    let plot_h = ((plot_w as f64 * hm / wm) as u32).clamp(200, 1000);
+    let root = BitMapBackend::new(path, (plot_w + 190, plot_h + 90)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let (left, right) = root.split_horizontally(plot_w + 100);
+    let mut chart = ChartBuilder::on(&left)
+        .caption(title, ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(50)
+        .build_cartesian_2d(lo.x..hi.x, lo.y..hi.y)
+        .map_err(|e| err(&e))?;
+    chart.configure_mesh().disable_mesh().x_desc("x (m)").y_desc("y (m)").draw().map_err(|e| err(&e))?;
+    match built {
+        Built::Grid(g) => {
+            let k = (g.width().max(g.height()) as f64 / 400.0).ceil().max(1.0) as usize;
+            let res = g.resolution();
+            let o = g.origin();
+            let mut cells = Vec::new();
+            for bj in (0..g.height()).step_by(k) {
+                for bi in (0..g.width()).step_by(k) {
+                    let (mut sum, mut n, mut wall) = (0.0f32, 0usize, false);
+                    for j in bj..(bj + k).min(g.height()) {
+                        for i in bi..(bi + k).min(g.width()) {
+                            let a = g.id(i, j);
+                            wall |= !g.passable(a) || cost.is_some_and(|c| is_lethal(c[a]) && c[a] >= 1.0);
+                            sum += values[a];
+                            n += 1;
+                        }
+                    }
+                    let c = if wall { RGBColor(60, 60, 60) } else { colour(sum / n as f32) };
+                    let (x0, y0) = (o.x + bi as f64 * res, o.y + bj as f64 * res);
+                    let (x1, y1) = (x0 + k as f64 * res, y0 + k as f64 * res);
+                    cells.push(Rectangle::new([(x0, y0), (x1, y1)], c.filled()));
+                }
+            }
+            chart.draw_series(cells).map_err(|e| err(&e))?;
+        }
+        Built::Rooms(r) => {
+            for (a, room) in r.rooms().iter().enumerate() {
+                let pts: Vec<(f64, f64)> = room.polygon.iter().map(|p| (p.x, p.y)).collect();
+                chart
+                    .draw_series(std::iter::once(Polygon::new(pts.clone(), colour(values[a]).filled())))
+                    .map_err(|e| err(&e))?;
+                let mut ring = pts.clone();
+                ring.push(pts[0]);
+                chart
+                    .draw_series(std::iter::once(PathElement::new(ring, BLACK.stroke_width(2))))
+                    .map_err(|e| err(&e))?;
+                let c = space.centre(a);
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        room.name.clone(),
+                        (c.x, c.y),
+                        ("sans-serif", 14).into_font().color(&WHITE),
+                    )))
+                    .map_err(|e| err(&e))?;
+            }
+            for d in r.doors() {
+                chart
+                    .draw_series(std::iter::once(Circle::new(
+                        (d.position.x, d.position.y),
+                        5,
+                        RGBColor(230, 120, 30).filled(),
+                    )))
+                    .map_err(|e| err(&e))?;
+            }
+        }
+        Built::Topo(t) => {
+            let edges = t.links().map(|(a, b, _, _)| {
+                let (p, q) = (t.centre(a), t.centre(b));
+                PathElement::new(vec![(p.x, p.y), (q.x, q.y)], RGBColor(170, 170, 170).stroke_width(1))
+            });
+            chart.draw_series(edges).map_err(|e| err(&e))?;
+            let px_per_m = plot_w as f64 / wm;
+            let r = ((px_per_m * 0.3) as i32).clamp(3, 12);
+            chart
+                .draw_series((0..t.len()).map(|a| {
+                    let c = t.centre(a);
+                    Circle::new((c.x, c.y), r, colour(values[a]).filled())
+                }))
+                .map_err(|e| err(&e))?;
+        }
+    }
+    // The path.
+    if overlay.path.len() >= 2 {
+        let pts: Vec<(f64, f64)> =
+            overlay.path.iter().map(|&a| space.centre(a)).map(|c| (c.x, c.y)).collect();
+        chart
+            .draw_series(std::iter::once(PathElement::new(pts, WHITE.stroke_width(3))))
+            .map_err(|e| err(&e))?;
+    }
+    let tick = 0.05 * wm.max(hm).min(20.0);
+    let arrow =
+        |p: Pose2, len: f64| vec![(p.x, p.y), (p.x + len * p.heading.cos(), p.y + len * p.heading.sin())];
+    if let Some(state) = overlay.state {
+        for e in state.entities() {
+            let col = match e.kind {
+                EntityKind::Person => RGBColor(220, 30, 30),
+                EntityKind::Robot => RGBColor(30, 30, 220),
+                EntityKind::Object => RGBColor(120, 80, 40),
+            };
+            chart
+                .draw_series(std::iter::once(Circle::new((e.pose.x, e.pose.y), 7, col.filled())))
+                .map_err(|e| err(&e))?;
+            chart
+                .draw_series(std::iter::once(PathElement::new(arrow(e.pose, tick), col.stroke_width(3))))
+                .map_err(|e| err(&e))?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    e.id.clone(),
+                    (e.pose.x + 0.3 * tick, e.pose.y + 0.3 * tick),
+                    ("sans-serif", 14),
+                )))
+                .map_err(|e| err(&e))?;
+        }
+    }
+    if let Some(r) = overlay.robot {
+        let blue = RGBColor(20, 90, 255);
+        chart.draw_series(std::iter::once(Circle::new((r.x, r.y), 8, blue.filled()))).map_err(|e| err(&e))?;
+        chart
+            .draw_series(std::iter::once(PathElement::new(arrow(r, tick), blue.stroke_width(3))))
+            .map_err(|e| err(&e))?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                "robot",
+                (r.x + 0.3 * tick, r.y - 0.6 * tick),
+                ("sans-serif", 14),
+            )))
+            .map_err(|e| err(&e))?;
+    }
+    if let Some(g) = overlay.goal {
+        let green = RGBColor(0, 200, 70);
+        chart
+            .draw_series(std::iter::once(Cross::new((g.x, g.y), 9, green.stroke_width(4))))
+            .map_err(|e| err(&e))?;
+        chart
+            .draw_series(std::iter::once(PathElement::new(arrow(g, tick), green.stroke_width(3))))
+            .map_err(|e| err(&e))?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                "goal",
+                (g.x + 0.3 * tick, g.y + 0.3 * tick),
+                ("sans-serif", 14),
+            )))
+            .map_err(|e| err(&e))?;
+    }
+    // The colour bar, labelled 0 to 1.
+    let mut bar = ChartBuilder::on(&right)
+        .margin_top(40)
+        .margin_bottom(45)
+        .margin_right(10)
+        .build_cartesian_2d(0.0..3.0, 0.0..1.0)
+        .map_err(|e| err(&e))?;
+    bar.draw_series((0..100).map(|i| {
+        let v = i as f64 / 100.0;
+        Rectangle::new([(0.0, v), (1.0, v + 0.01)], colour(v as f32).filled())
+    }))
+    .map_err(|e| err(&e))?;
+    bar.draw_series((0..=5).map(|k| {
+        let v = k as f64 / 5.0;
+        Text::new(format!("{v:.1}"), (1.2, v + 0.01), ("sans-serif", 14))
+    }))
+    .map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
