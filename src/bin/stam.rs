@@ -173,6 +173,20 @@ fn bad(e: impl std::fmt::Display) -> anyhow::Error {
     BadInput(e.to_string()).into()
 }
 
+/// A bad input in a file: the message, then the offending line with a caret under the column.
+fn bad_at(e: stam::formats::FormatError) -> anyhow::Error {
+    let mut msg = e.to_string();
+    if e.line > 0
+        && let Ok(text) = std::fs::read_to_string(&e.file)
+        && let Some(line) = text.lines().nth(e.line - 1)
+    {
+        let shown: String = line.chars().take(160).collect();
+        let col = e.column.max(1).min(shown.chars().count() + 1);
+        msg += &format!("\n{:>5} | {shown}\n      | {}^", e.line, " ".repeat(col - 1));
+    }
+    BadInput(msg).into()
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
@@ -214,7 +228,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         }
         Command::Learn { command } => learn(command),
         Command::Check { world } => {
-            let w = stam::world::load(&world).map_err(bad)?;
+            let w = stam::world::load(&world).map_err(bad_at)?;
             let spaces: Vec<String> = w
                 .spaces
                 .iter()
@@ -234,7 +248,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::Run { world, out, json } => run_world(&world, out.as_deref(), json, false),
         Command::Compare { world, out, json } => run_world(&world, out.as_deref(), json, true),
         Command::Map { command: MapCommand::Info { map, json } } => {
-            let m = stam::formats::rosmap::read(&map, stam::space::UnknownPolicy::Lethal).map_err(bad)?;
+            let m = stam::formats::rosmap::read(&map, stam::space::UnknownPolicy::Lethal).map_err(bad_at)?;
             let c = stam::formats::rosmap::counts(&m.grid);
             let (res, o) = (m.grid.resolution(), m.grid.origin());
             if json {
@@ -311,7 +325,7 @@ fn run_world(
     json: bool,
     all_spaces: bool,
 ) -> Result<ExitCode> {
-    let w = stam::world::load(path).map_err(bad)?;
+    let w = stam::world::load(path).map_err(bad_at)?;
     let indices: Vec<usize> = if all_spaces { (0..w.spaces.len()).collect() } else { vec![0] };
     let mut reports = Vec::new();
     for task in &w.tasks {

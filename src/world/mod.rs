@@ -201,6 +201,22 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
             SpaceSpec::Rooms { rooms, doors, .. } => {
                 Built::Rooms(RoomSpace::new(rooms.clone(), doors.clone()).map_err(|e| here(e.to_string()))?)
             }
+            SpaceSpec::Tmap2 { file: f, obstacles, .. }
+            | SpaceSpec::RouteGraph { file: f, obstacles, .. } => {
+                let p = dir.join(f);
+                let read = if matches!(spec, SpaceSpec::Tmap2 { .. }) {
+                    crate::formats::tmap::read_tmap2(&p).map(|(_, t)| t)
+                } else {
+                    crate::formats::geojson::read_route_graph(&p)
+                };
+                let mut t = read.map_err(|e| at(&format!("\"{f}\""), format!("space '{name}': {e}")))?;
+                if let Some(g) = obstacles {
+                    t = t.with_obstacles(
+                        grid_named(g).ok_or_else(|| here(format!("no grid named '{g}' before it")))?,
+                    );
+                }
+                Built::Topo(t)
+            }
             SpaceSpec::GraphFromGrid { grid, spacing, .. } => {
                 let g = grid_named(grid).ok_or_else(|| here(format!("no grid named '{grid}' before it")))?;
                 let cost = crate::costmap::costmap(&*g, &inflation);

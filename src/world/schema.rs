@@ -108,6 +108,26 @@ pub enum SpaceSpec {
         /// The doors.
         doors: Vec<Door>,
     },
+    /// An LCAS topological map (tmap2 YAML, path relative to the world file).
+    Tmap2 {
+        /// Name.
+        name: String,
+        /// The file.
+        file: String,
+        /// A grid of this world to use for line of sight.
+        #[serde(default)]
+        obstacles: Option<String>,
+    },
+    /// A nav2 route graph (GeoJSON, path relative to the world file).
+    RouteGraph {
+        /// Name.
+        name: String,
+        /// The file.
+        file: String,
+        /// A grid of this world to use for line of sight.
+        #[serde(default)]
+        obstacles: Option<String>,
+    },
     /// A lattice graph derived from a grid of this world.
     GraphFromGrid {
         /// Name.
@@ -149,6 +169,8 @@ impl SpaceSpec {
             | SpaceSpec::RosMap { name, .. }
             | SpaceSpec::Topological { name, .. }
             | SpaceSpec::Rooms { name, .. }
+            | SpaceSpec::Tmap2 { name, .. }
+            | SpaceSpec::RouteGraph { name, .. }
             | SpaceSpec::GraphFromGrid { name, .. }
             | SpaceSpec::RoomsFromGrid { name, .. } => name,
         }

@@ -7,6 +7,7 @@ mod learn_reference;
 mod movingai;
 mod rosmaps;
 mod scenes;
+mod shared_worlds;
 mod worlds;
 
 use std::path::PathBuf;
