@@ -52,7 +52,22 @@ fn colour(v: f32) -> RGBColor {
     if v.is_nan() { RGBColor(200, 200, 200) } else { ViridisRGB::get_color(v.clamp(0.0, 1.0)) }
 }
 
-/// Draws `values` (one per area, in [0, 1]) over `space` into the PNG `path`, `cost` marking
+/// One panel: a map of one representation.
+#[derive(Clone, Copy)]
+pub struct Panel<'a> {
+    /// Caption.
+    pub title: &'a str,
+    /// The representation.
+    pub built: &'a Built,
+    /// One value per area, in [0, 1].
+    pub values: &'a [f32],
+    /// The cost map, to mark obstacles on grids.
+    pub cost: Option<&'a [f32]>,
+    /// What to draw on top.
+    pub overlay: &'a Overlay<'a>,
+}
+
+/// Draws `values` (one per area, in [0, 1]) over `built` into the PNG `path`, `cost` marking
 /// obstacles on grids.
 pub fn draw_map(
     path: &Path,
@@ -62,14 +77,27 @@ pub fn draw_map(
     cost: Option<&[f32]>,
     overlay: &Overlay,
 ) -> Result<(), RenderError> {
-    let err =
-        |e: &dyn std::fmt::Display| RenderError { path: path.display().to_string(), message: e.to_string() };
+    draw_panels(path, &[Panel { title, built, values, cost, overlay }])
+}
+
+/// Draws the panels side by side into the PNG `path`, each 990 pixels wide.
+pub fn draw_panels(path: &Path, panels: &[Panel]) -> Result<(), RenderError> {
+    let err = |m: String| RenderError { path: path.display().to_string(), message: m };
     font();
-    let space = built.space();
-    if values.len() != space.len() {
-        return Err(err(&format!("{} values for {} areas", values.len(), space.len())));
+    let h = panels.iter().map(|p| panel_height(p.built)).max().unwrap_or(400);
+    let n = panels.len().max(1);
+    let root = BitMapBackend::new(path, (990 * n as u32, h)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+    for (panel, area) in panels.iter().zip(root.split_evenly((1, n))) {
+        draw_into(&area, panel).map_err(err)?;
     }
-    let (mut lo, mut hi) = space.bounds();
+    root.present().map_err(|e| err(e.to_string()))?;
+    Ok(())
+}
+
+/// The world-space bounds of a picture of `built`.
+fn picture_bounds(built: &Built) -> (Point2, Point2) {
+    let (mut lo, mut hi) = built.space().bounds();
     if let Built::Topo(_) | Built::Rooms(_) = built {
         // Centres only: leave room for the discs and polygons.
         let pad = 1.5;
@@ -84,11 +112,30 @@ pub fn draw_map(
             }
         }
     }
+    (lo, hi)
+}
+
+const PLOT_W: u32 = 800;
+
+fn panel_height(built: &Built) -> u32 {
+    let (lo, hi) = picture_bounds(built);
     let (wm, hm) = ((hi.x - lo.x).max(1e-6), (hi.y - lo.y).max(1e-6));
-    let plot_w = 800u32;
-    let plot_h = ((plot_w as f64 * hm / wm) as u32).clamp(200, 1000);
-    let root = BitMapBackend::new(path, (plot_w + 190, plot_h + 90)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
+    ((PLOT_W as f64 * hm / wm) as u32).clamp(200, 1000) + 90
+}
+
+fn draw_into<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    p: &Panel,
+) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| e.to_string();
+    let (title, built, values, cost, overlay) = (p.title, p.built, p.values, p.cost, p.overlay);
+    let space = built.space();
+    if values.len() != space.len() {
+        return Err(format!("{} values for {} areas", values.len(), space.len()));
+    }
+    let (lo, hi) = picture_bounds(built);
+    let (wm, hm) = ((hi.x - lo.x).max(1e-6), (hi.y - lo.y).max(1e-6));
+    let plot_w = PLOT_W;
     let (left, right) = root.split_horizontally(plot_w + 100);
     let mut chart = ChartBuilder::on(&left)
         .caption(title, ("sans-serif", 20))
@@ -249,6 +296,5 @@ pub fn draw_map(
         Text::new(format!("{v:.1}"), (1.2, v + 0.01), ("sans-serif", 14))
     }))
     .map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))?;
     Ok(())
 }

@@ -329,6 +329,7 @@ fn run_world(
     let indices: Vec<usize> = if all_spaces { (0..w.spaces.len()).collect() } else { vec![0] };
     let mut reports = Vec::new();
     for task in &w.tasks {
+        let mut outcomes = Vec::new();
         for &i in &indices {
             let (v, outcome) = report(&w, i, task)?;
             if let Some(dir) = out_dir {
@@ -366,6 +367,46 @@ fn run_world(
                 }
             }
             reports.push(v);
+            outcomes.push(outcome);
+        }
+        if let (Some(dir), true) = (out_dir, all_spaces) {
+            // One picture with the composed A_E of every space side by side.
+            let titles: Vec<String> = w
+                .spaces
+                .iter()
+                .map(|(n, b, _)| {
+                    format!("{} — A_E on {n} ({}, {} areas)", w.name, b.space().kind(), b.space().len())
+                })
+                .collect();
+            let paths: Vec<Vec<usize>> = outcomes
+                .iter()
+                .map(|o| o.path.as_ref().map(|p| p.areas.clone()).unwrap_or_default())
+                .collect();
+            let overlays: Vec<stam::render::Overlay> = outcomes
+                .iter()
+                .zip(&paths)
+                .map(|(o, p)| stam::render::Overlay {
+                    state: Some(&w.state),
+                    robot: Some(w.robot),
+                    goal: o.goal.as_ref().ok().map(|g| g.pose),
+                    path: p,
+                })
+                .collect();
+            let panels: Vec<stam::render::Panel> = w
+                .spaces
+                .iter()
+                .zip(&outcomes)
+                .zip(&titles)
+                .zip(&overlays)
+                .map(|((((_, built, cost), o), title), overlay)| stam::render::Panel {
+                    title,
+                    built,
+                    values: &o.composed,
+                    cost: Some(cost),
+                    overlay,
+                })
+                .collect();
+            stam::render::draw_panels(&dir.join(format!("{}-{}-compare.png", w.name, task.target)), &panels)?;
         }
     }
     if json {

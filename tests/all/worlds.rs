@@ -106,7 +106,8 @@ fn pictures_render_on_every_representation() {
             pngs += 1;
         }
     }
-    // apartment: grid, graph, rooms × (composed, gain); hospital: 2 tasks × (composed, gain).
-    assert_eq!(pngs, 10);
+    // apartment: grid, graph, rooms × (composed, gain) + one side by side;
+    // hospital: 2 tasks × (composed, gain) + one side by side each.
+    assert_eq!(pngs, 13);
     std::fs::remove_dir_all(&dir).ok();
 }
