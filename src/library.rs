@@ -9,7 +9,6 @@ use crate::affordance::{
 };
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::io::Write;
 use std::path::Path;
 
 /// A designed signature θ, one variant per built-in STA function.
@@ -113,25 +112,6 @@ pub enum LibraryError {
     },
 }
 
-/// Writes `text` to `path` through a temporary file in the same folder and a rename, so the
-/// file is either the old one or the whole new one, never half-written.
-pub fn write_atomically(path: &Path, text: &str) -> Result<(), LibraryError> {
-    let io =
-        |e: std::io::Error| LibraryError::Io { path: path.display().to_string(), message: e.to_string() };
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(text.as_bytes())?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(io)
-}
 impl Library {
     /// The signature of this name.
     pub fn get(&self, name: &str) -> Option<&Signature> {
@@ -176,7 +156,8 @@ impl Library {
 
     /// Writes the library to `path` atomically.
     pub fn save(&self, path: &Path) -> Result<(), LibraryError> {
-        write_atomically(path, &self.to_ron()?)
+        crate::formats::write_atomically(path, self.to_ron()?.as_bytes())
+            .map_err(|e| LibraryError::Io { path: path.display().to_string(), message: e.to_string() })
     }
 
     /// Designed signatures for following a person, from human-robot following studies

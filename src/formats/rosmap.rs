@@ -10,9 +10,8 @@
 //! error: `scale` and `raw` modes (stam's grid holds free / occupied / unknown), a rotated origin,
 //! other image formats.
 
-use super::{FormatError, from_yaml};
+use super::{FormatError, from_yaml, write_atomically};
 use crate::geom::Point2;
-use crate::library::write_atomically;
 use crate::space::{GridSpace, Occupancy, Space, UnknownPolicy};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -278,24 +277,9 @@ pub fn write(yaml_path: &Path, grid: &GridSpace, values: &[f32]) -> Result<(), F
         o.x,
         o.y
     );
-    let io = |e: crate::library::LibraryError| FormatError::new(&file, e.to_string());
-    write_bytes_atomically(&image, &bytes).map_err(|e| FormatError::new(image.display().to_string(), e))?;
-    write_atomically(yaml_path, &yaml).map_err(io)
-}
-
-fn write_bytes_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    use std::io::Write;
-    let tmp = path.with_extension(format!("{}.tmp", std::process::id()));
-    let r = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if r.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    r.map_err(|e| e.to_string())
+    write_atomically(&image, &bytes)
+        .map_err(|e| FormatError::new(image.display().to_string(), e.to_string()))?;
+    write_atomically(yaml_path, yaml.as_bytes()).map_err(|e| FormatError::new(&file, e.to_string()))
 }
 
 #[cfg(test)]
