@@ -86,13 +86,22 @@ pub fn draw_panels(path: &Path, panels: &[Panel]) -> Result<(), RenderError> {
     font();
     let h = panels.iter().map(|p| panel_height(p.built)).max().unwrap_or(400);
     let n = panels.len().max(1);
-    let root = BitMapBackend::new(path, (990 * n as u32, h)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
-    for (panel, area) in panels.iter().zip(root.split_evenly((1, n))) {
-        draw_into(&area, panel).map_err(err)?;
+    // Drawn into a temporary file beside the target, then renamed: never half-written.
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "map".into());
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp.png", std::process::id()));
+    let drawn = (|| {
+        let root = BitMapBackend::new(&tmp, (990 * n as u32, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        for (panel, area) in panels.iter().zip(root.split_evenly((1, n))) {
+            draw_into(&area, panel)?;
+        }
+        root.present().map_err(|e| e.to_string())
+    })();
+    let done = drawn.and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
+    if done.is_err() {
+        let _ = std::fs::remove_file(&tmp);
     }
-    root.present().map_err(|e| err(e.to_string()))?;
-    Ok(())
+    done.map_err(err)
 }
 
 /// The world-space bounds of a picture of `built`.
