@@ -6,9 +6,13 @@
 //! occupied if occupancy ≥ `occupied_thresh`, free if occupancy ≤ `free_thresh` (applied last),
 //! unknown otherwise. Image row 0 is the top of the map, so it becomes grid row height − 1.
 //!
+//! `scale` mode: between the thresholds a cell is traversable with the cost
+//! 99·(occupancy − free_thresh)/(occupied_thresh − free_thresh), divided by 100 (nav2's 0–99 scale in
+//! stam's [0, 1)). `raw` mode: the pixel value is the occupancy value, 0 free, 1–99 a cost (÷100),
+//! 100 occupied, above 100 unknown (255 is nav2's −1).
+//!
 //! Read: binary (`P5`) and plain (`P2`) PGM with comments, 8 or 16 bits. Not read, with a clear
-//! error: `scale` and `raw` modes (stam's grid holds free / occupied / unknown), a rotated origin,
-//! other image formats.
+//! error: a rotated origin, other image formats.
 
 use super::{FormatError, from_yaml, write_atomically};
 use crate::geom::Point2;
@@ -122,15 +126,18 @@ pub fn read(yaml_path: &Path, unknown: UnknownPolicy) -> Result<RosMap, FormatEr
             return Err(bad(format!("{what} must be in [0, 1], got {v}")));
         }
     }
-    match yaml.mode.as_deref() {
-        None | Some("trinary") => {}
-        Some(m @ ("scale" | "raw")) => {
-            return Err(bad(format!(
-                "mode '{m}' is not supported: stam reads trinary maps (free / occupied / unknown)"
-            )));
-        }
-        Some(m) => return Err(bad(format!("mode must be trinary, scale or raw, got '{m}'"))),
+    #[derive(PartialEq)]
+    enum Mode {
+        Trinary,
+        Scale,
+        Raw,
     }
+    let mode = match yaml.mode.as_deref() {
+        None | Some("trinary") => Mode::Trinary,
+        Some("scale") => Mode::Scale,
+        Some("raw") => Mode::Raw,
+        Some(m) => return Err(bad(format!("mode must be trinary, scale or raw, got '{m}'"))),
+    };
     let dir = yaml_path.parent().unwrap_or(Path::new("."));
     let image = dir.join(&yaml.image);
     let bytes = std::fs::read(&image).map_err(|e| {
@@ -142,24 +149,45 @@ pub fn read(yaml_path: &Path, unknown: UnknownPolicy) -> Result<RosMap, FormatEr
     let free_t = yaml.free_thresh as f32;
     let negate = yaml.negate.on();
     let mut cells = vec![Occupancy::Unknown; w * h];
+    let mut costs = vec![0.0f32; w * h];
     for r in 0..h {
         let j = h - 1 - r;
         for i in 0..w {
-            let p = pgm.pixels[r * w + i] as f32 / pgm.maxval as f32;
+            let v = pgm.pixels[r * w + i];
+            let a = j * w + i;
+            if mode == Mode::Raw {
+                cells[a] = match v {
+                    0 => Occupancy::Free,
+                    1..=99 => {
+                        costs[a] = v as f32 / 100.0;
+                        Occupancy::Free
+                    }
+                    100 => Occupancy::Occupied,
+                    _ => Occupancy::Unknown,
+                };
+                continue;
+            }
+            let p = v as f32 / pgm.maxval as f32;
             let occ = if negate { p } else { 1.0 - p };
             let mut c = Occupancy::Unknown;
             if occ >= occ_t {
                 c = Occupancy::Occupied;
+            } else if mode == Mode::Scale && occ > free_t {
+                c = Occupancy::Free;
+                costs[a] = (99.0 * (occ - free_t) / (occ_t - free_t)).floor() / 100.0;
             }
             if occ <= free_t {
                 c = Occupancy::Free;
             }
-            cells[j * w + i] = c;
+            cells[a] = c;
         }
     }
-    let grid =
+    let mut grid =
         GridSpace::new(w, h, yaml.resolution, Point2::new(yaml.origin[0], yaml.origin[1]), cells, unknown)
             .map_err(|e| bad(e.to_string()))?;
+    if mode != Mode::Trinary {
+        grid = grid.with_costs(costs).map_err(|e| bad(e.to_string()))?;
+    }
     Ok(RosMap { grid, yaml, image })
 }
 
@@ -319,6 +347,29 @@ mod tests {
     }
 
     #[test]
+    fn scale_and_raw_modes_give_costs() {
+        let d = dir("modes");
+        // Pixels: 0 (occupancy 1), 128 (0.498: between 0.25 and 0.65), 254 (free), 205 (0.196).
+        std::fs::write(d.join("m.pgm"), [b"P5\n4 1\n255\n".as_slice(), &[0, 128, 254, 205]].concat())
+            .unwrap();
+        let yaml = "image: m.pgm\nresolution: 1.0\norigin: [0.0, 0.0, 0.0]\noccupied_thresh: 0.65\nfree_thresh: 0.25\nmode: scale\n";
+        std::fs::write(d.join("s.yaml"), yaml).unwrap();
+        let g = read(&d.join("s.yaml"), UnknownPolicy::Lethal).unwrap().grid;
+        assert_eq!(g.cells()[0], Occupancy::Occupied);
+        assert_eq!(g.cells()[1], Occupancy::Free);
+        // 99·(0.498 − 0.25)/(0.65 − 0.25) = 61.4 → 61 → 0.61.
+        assert!((g.static_cost(1) - 0.61).abs() < 1e-6, "{}", g.static_cost(1));
+        assert_eq!((g.static_cost(2), g.static_cost(3)), (0.0, 0.0));
+        // Raw: the pixel is the value.
+        std::fs::write(d.join("r.pgm"), [b"P5\n4 1\n255\n".as_slice(), &[0, 40, 100, 255]].concat()).unwrap();
+        std::fs::write(d.join("r.yaml"), yaml.replace("m.pgm", "r.pgm").replace("scale", "raw")).unwrap();
+        let g = read(&d.join("r.yaml"), UnknownPolicy::Lethal).unwrap().grid;
+        assert_eq!(g.cells(), &[Occupancy::Free, Occupancy::Free, Occupancy::Occupied, Occupancy::Unknown]);
+        assert!((g.static_cost(1) - 0.4).abs() < 1e-6);
+        std::fs::remove_dir_all(&d).ok();
+    }
+
+    #[test]
     fn bad_maps_say_what_and_where() {
         let d = dir("bad");
         let yaml = "image: m.pgm\nresolution: 0.5\norigin: [0.0, 0.0, 0.0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n";
@@ -334,9 +385,9 @@ mod tests {
         std::fs::write(d.join("n.yaml"), "image: m.pgm\nresolution: fast\n").unwrap();
         let e = read(&d.join("n.yaml"), UnknownPolicy::Lethal).unwrap_err();
         assert!(e.line == 2, "{e}");
-        std::fs::write(d.join("s.yaml"), yaml.replace("free_thresh: 0.2", "free_thresh: 0.2\nmode: scale"))
+        std::fs::write(d.join("s.yaml"), yaml.replace("free_thresh: 0.2", "free_thresh: 0.2\nmode: fancy"))
             .unwrap();
-        assert!(read(&d.join("s.yaml"), UnknownPolicy::Lethal).unwrap_err().message.contains("scale"));
+        assert!(read(&d.join("s.yaml"), UnknownPolicy::Lethal).unwrap_err().message.contains("fancy"));
         std::fs::remove_dir_all(&d).ok();
     }
 }

@@ -49,6 +49,8 @@ pub struct GridSpace {
     label_names: Vec<String>,
     /// 1 / width, so that a cell id splits into (column, row) without an integer division.
     inv_width: f64,
+    /// Static cost of traversable cells in [0, 1) (map_server `scale` and `raw` maps).
+    cell_cost: Option<Vec<f32>>,
 }
 
 impl GridSpace {
@@ -100,6 +102,7 @@ impl GridSpace {
             labels: vec![0; expected],
             label_names: Vec::new(),
             inv_width: 1.0 / width as f64,
+            cell_cost: None,
         })
     }
 
@@ -137,6 +140,28 @@ impl GridSpace {
             }
         }
         Self::new(width, height, resolution, origin, cells, UnknownPolicy::default())
+    }
+
+    /// Gives traversable cells a static cost (one value per cell, each in [0, 1); ignored on
+    /// occupied and unknown cells), as map_server's `scale` mode does between its thresholds.
+    pub fn with_costs(mut self, costs: Vec<f32>) -> Result<Self, SpaceError> {
+        if costs.len() != self.cells.len() {
+            return Err(SpaceError::BadGridSize {
+                width: self.width,
+                height: self.height,
+                expected: self.cells.len(),
+                got: costs.len(),
+            });
+        }
+        if let Some(&c) = costs.iter().find(|c| !(0.0..1.0).contains(*c)) {
+            return Err(SpaceError::OutOfRange {
+                what: "cell cost".into(),
+                expected: "in [0, 1)",
+                value: c as f64,
+            });
+        }
+        self.cell_cost = Some(costs);
+        Ok(self)
     }
 
     /// Width in cells.
@@ -339,7 +364,8 @@ impl Space for GridSpace {
 
     fn static_cost(&self, a: AreaId) -> f32 {
         match (self.cells[a], self.unknown) {
-            (Occupancy::Free, _) | (Occupancy::Unknown, UnknownPolicy::Free) => 0.0,
+            (Occupancy::Free, _) => self.cell_cost.as_ref().map_or(0.0, |c| c[a]),
+            (Occupancy::Unknown, UnknownPolicy::Free) => 0.0,
             (Occupancy::Unknown, UnknownPolicy::Cost(c)) => c,
             _ => LETHAL,
         }
