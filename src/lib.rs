@@ -62,6 +62,7 @@ pub mod plan;
 pub mod render;
 pub mod scenes;
 pub mod select;
+pub mod sim;
 pub mod space;
 pub mod state;
 pub mod world;

@@ -61,6 +61,27 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Records a simulated following demonstration on the world's grid: the world's first task's
+    /// entity is the target, which wanders; the robot is the expert follower.
+    Simulate {
+        /// The world (RON); it needs a grid space.
+        world: PathBuf,
+        /// Steps of 0.1 s.
+        #[arg(long, default_value_t = 1000)]
+        steps: usize,
+        /// Seed of every random choice.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Closest following distance, metres.
+        #[arg(long, default_value_t = 1.2)]
+        d_min: f64,
+        /// Farthest following distance, metres.
+        #[arg(long, default_value_t = 2.0)]
+        d_max: f64,
+        /// The CSV to write (t, target pose, follower pose), replaced atomically.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Occupancy maps in the ROS map_server format.
     Map {
         #[command(subcommand)]
@@ -247,6 +268,44 @@ fn run(cli: Cli) -> Result<ExitCode> {
         }
         Command::Run { world, out, json } => run_world(&world, out.as_deref(), json, false),
         Command::Compare { world, out, json } => run_world(&world, out.as_deref(), json, true),
+        Command::Simulate { world, steps, seed, d_min, d_max, out } => {
+            let w = stam::world::load(&world).map_err(bad_at)?;
+            let grid = w
+                .spaces
+                .iter()
+                .find_map(|(_, b, _)| match b {
+                    stam::world::Built::Grid(g) => Some(g.clone()),
+                    _ => None,
+                })
+                .ok_or_else(|| {
+                    bad(format!("{}: the simulator needs a world with a grid space", world.display()))
+                })?;
+            let target = w.tasks.first().and_then(|t| w.state.entity(&t.target)).map(|e| e.pose);
+            let target = target.ok_or_else(|| {
+                bad(format!("{}: the world needs a task naming the target", world.display()))
+            })?;
+            let cfg = stam::sim::SimConfig {
+                steps,
+                seed,
+                d_min,
+                d_max,
+                radius: w.inflation.inscribed_radius,
+                ..Default::default()
+            };
+            let rows = stam::sim::simulate(&grid, target, w.robot, &cfg).map_err(bad)?;
+            stam::formats::write_atomically(&out, stam::sim::to_csv(&rows).as_bytes())
+                .map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
+            let mean_d = rows.iter().map(|r| r.target.position().dist(r.follower.position())).sum::<f64>()
+                / rows.len() as f64;
+            say!(
+                "{}: {} steps ({:.0} s), mean following distance {mean_d:.2} m → {}",
+                world.display(),
+                rows.len(),
+                rows.len() as f64 * cfg.dt,
+                out.display()
+            )?;
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Map { command: MapCommand::Info { map, json } } => {
             let m = stam::formats::rosmap::read(&map, stam::space::UnknownPolicy::Lethal).map_err(bad_at)?;
             let c = stam::formats::rosmap::counts(&m.grid);

@@ -1,0 +1,135 @@
+//! The expert follower: a person on a joystick keeping the target between d_min and d_max,
+//! mostly behind it and facing it.
+//!
+//! The expert reacts to where the target was `reaction` seconds ago. Their preferred spot is at a
+//! distance drawn in [d_min, d_max] and a bearing near "behind" (both drift slowly, and are
+//! redrawn now and then). They drive towards it with a proportional command, multiplied by
+//! joystick noise; once close, they turn to face the target. Now and then they lag and stop
+//! reacting for 0.5–1.5 s. When the straight way is blocked they take stam's planned path.
+
+use super::{SimConfig, Unicycle};
+use crate::geom::{Point2, Pose2, angle_diff};
+use crate::plan::{AStar, PlanRequest};
+use crate::space::{GridSpace, Space, is_lethal};
+use rand::Rng;
+use std::collections::VecDeque;
+use std::f64::consts::PI;
+
+/// The simulated expert.
+#[derive(Debug, Clone)]
+pub struct Expert {
+    /// The body.
+    pub body: Unicycle,
+    seen: VecDeque<Pose2>,
+    distance: f64,
+    bearing: f64,
+    lag: f64,
+    planner: AStar,
+}
+
+fn normal(rng: &mut impl Rng) -> f64 {
+    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
+}
+
+impl Expert {
+    /// An expert at rest in `body`.
+    pub fn new(body: Unicycle, cfg: &SimConfig, rng: &mut impl Rng) -> Self {
+        Self {
+            body,
+            seen: VecDeque::new(),
+            distance: rng.random_range(cfg.d_min..=cfg.d_max),
+            bearing: PI + 0.25 * normal(rng),
+            lag: 0.0,
+            planner: AStar::new(),
+        }
+    }
+
+    /// One step, seeing the target at `target` now.
+    pub fn step(
+        &mut self,
+        grid: &GridSpace,
+        cost: &[f32],
+        target: Pose2,
+        cfg: &SimConfig,
+        rng: &mut impl Rng,
+    ) {
+        self.seen.push_back(target);
+        let delay = (cfg.reaction / cfg.dt).round() as usize;
+        while self.seen.len() > delay + 1 {
+            self.seen.pop_front();
+        }
+        let Some(&perceived) = self.seen.front() else { return };
+        // Lags.
+        if self.lag > 0.0 {
+            self.lag -= cfg.dt;
+            let (v, w) = (0.8 * self.body.v, 0.0);
+            self.body.step(grid, cost, v, w, cfg.dt);
+            return;
+        }
+        if rng.random::<f64>() < cfg.lag_rate * cfg.dt {
+            self.lag = rng.random_range(0.5..1.5);
+        }
+        // The preferred spot drifts, and is redrawn about every 15 s.
+        self.distance = (self.distance + 0.02 * normal(rng)).clamp(cfg.d_min, cfg.d_max);
+        self.bearing = PI + angle_diff(self.bearing + 0.01 * normal(rng), PI).clamp(-0.6, 0.6);
+        if rng.random::<f64>() < cfg.dt / 15.0 {
+            self.distance = rng.random_range(cfg.d_min..=cfg.d_max);
+            self.bearing = PI + 0.25 * normal(rng);
+        }
+        let mut spot = perceived
+            .to_world(Point2::new(self.distance * self.bearing.cos(), self.distance * self.bearing.sin()));
+        let here = self.body.pose.position();
+        // A spot in (or too close to) a wall moves to the nearest free cell within 1.5 m.
+        if !super::free_at(grid, cost, spot) {
+            let mut near = Vec::new();
+            grid.areas_within(spot, 1.5, &mut near);
+            if let Some(c) = near
+                .iter()
+                .map(|&a| grid.centre(a))
+                .filter(|&c| super::free_at(grid, cost, c))
+                .min_by(|a, b| a.dist2(spot).total_cmp(&b.dist2(spot)))
+            {
+                spot = c;
+            }
+        }
+        // Aim straight at the spot, or along the planned path when a wall is in the way.
+        let mut aim = spot;
+        if !grid.line_of_sight(here, spot)
+            && let (Some(s), Some(g)) = (grid.locate(here), grid.locate(spot))
+        {
+            let blocked: Vec<bool> = cost.iter().map(|&c| is_lethal(c)).collect();
+            let req = PlanRequest { blocked: Some(&blocked), ..PlanRequest::shortest(s, g) };
+            if let Ok(Some(p)) = self.planner.plan(grid, &req) {
+                // The farthest of the next few path cells reachable in a straight line.
+                let ahead = &p.areas[1.min(p.areas.len() - 1)..p.areas.len().min(6)];
+                aim = ahead
+                    .iter()
+                    .rev()
+                    .map(|&a| grid.centre(a))
+                    .find(|&c| grid.line_of_sight(here, c) && super::free_at(grid, cost, c))
+                    .unwrap_or_else(|| grid.centre(ahead[0]));
+            }
+        }
+        let d_aim = aim.dist(here);
+        let d_target = target.position().dist(here);
+        let jitter = 1.0 + cfg.noise * normal(rng);
+        // Arrived means at the spot itself, not at an intermediate aim on the way to it.
+        let (v, w) = if spot.dist(here) > 0.25 {
+            let bearing = angle_diff((aim.y - here.y).atan2(aim.x - here.x), self.body.pose.heading);
+            let mut v = (0.9 * d_aim.max(0.3)).min(0.9) * (1.0 - (bearing.abs() / 1.2).min(1.0));
+            // Never closer than d_min to the target.
+            if d_target < cfg.d_min {
+                v = v.min(0.0);
+            }
+            (v * jitter, (2.5 * bearing).clamp(-2.0, 2.0) * jitter)
+        } else {
+            // At the spot: face the target.
+            let t = target.position();
+            let facing = angle_diff((t.y - here.y).atan2(t.x - here.x), self.body.pose.heading);
+            (0.0, (2.0 * facing).clamp(-1.5, 1.5) * jitter)
+        };
+        self.body.step(grid, cost, v, w, cfg.dt);
+    }
+}
