@@ -6,6 +6,11 @@
 //! redrawn now and then). They drive towards it with a proportional command, multiplied by
 //! joystick noise; once close, they turn to face the target. Now and then they lag and stop
 //! reacting for 0.5–1.5 s. When the straight way is blocked they take stam's planned path.
+//!
+//! **Known limitation:** in doorways barely wider than the inflated robot (the office world's
+//! 1 m doors at 20 cm cells), the expert can wedge itself against the frame and stop following:
+//! mean following distances over 300 s range from 1.9 m to 8.5 m across seeds. The following
+//! experiment (issue 5) needs this fixed before its figures mean anything.
 
 use super::{SimConfig, Unicycle};
 use crate::geom::{Point2, Pose2, angle_diff};
