@@ -49,6 +49,7 @@ pub mod affordance;
 pub mod compose;
 pub mod costmap;
 mod error;
+pub mod experiment;
 pub mod formats;
 pub mod gain;
 pub mod geom;

@@ -122,6 +122,23 @@ pub struct Outcome {
     pub decision_time: Duration,
 }
 
+/// What [`Stam::decide`] found: A_E, m, the cropped areas and β.
+#[derive(Debug, Clone)]
+pub struct Decision {
+    /// A_E.
+    pub composed: AreaMap,
+    /// The gain map m.
+    pub gain: AreaMap,
+    /// Cropped or lethal areas.
+    pub blocked: Vec<bool>,
+    /// β, or why there is none.
+    pub goal: Result<Goal, NoGoal>,
+    /// Time spent evaluating the layers and φ.
+    pub affordance_time: Duration,
+    /// Time spent in selection.
+    pub select_time: Duration,
+}
+
 /// A STAM: the configuration plus what it keeps between ticks (windowed maps, planner scratch).
 pub struct Stam {
     config: Config,
@@ -142,16 +159,17 @@ impl Stam {
         &self.config
     }
 
-    /// Runs one tick over `space`, whose normalised cost map is `cost`
-    /// ([`crate::costmap::costmap`]), for task `task` with the robot at `robot`.
-    pub fn tick(
+    /// A_E, the gain map and β for `task` with the robot at `robot`, without planning the path:
+    /// the first half of [`Stam::tick`]. `cost` is the normalised cost map of `space`
+    /// ([`crate::costmap::costmap`]).
+    pub fn decide(
         &mut self,
         space: &dyn Space,
         cost: &[f32],
         state: &WorldState,
         task: &Task,
         robot: Pose2,
-    ) -> Result<Outcome, Error> {
+    ) -> Result<Decision, Error> {
         let n = space.len();
         if cost.len() != n {
             return Err(Error::Parameter(format!("cost map has {} values for {n} areas", cost.len())));
@@ -177,37 +195,52 @@ impl Stam {
         let target = state.entity(&task.target).map(|e| e.pose.position());
         let input = SelectInput { likelihood: &composed, gain: &gain, blocked: &blocked, robot, target };
         let goal = select(space, &input, &self.config.select);
-        let path = match &goal {
+        Ok(Decision { composed, gain, blocked, goal, affordance_time, select_time: t1.elapsed() })
+    }
+
+    /// The maps A_E^i of the last [`Stam::decide`] or [`Stam::tick`], by layer name.
+    pub fn layer_maps(&self) -> impl Iterator<Item = (&str, &AreaMap)> {
+        self.config.layers.iter().zip(&self.windows).map(|(l, w)| (l.name.as_str(), w.map()))
+    }
+
+    /// Runs one tick over `space`, whose normalised cost map is `cost`
+    /// ([`crate::costmap::costmap`]), for task `task` with the robot at `robot`: [`Stam::decide`],
+    /// then the path to β through the gain map.
+    pub fn tick(
+        &mut self,
+        space: &dyn Space,
+        cost: &[f32],
+        state: &WorldState,
+        task: &Task,
+        robot: Pose2,
+    ) -> Result<Outcome, Error> {
+        let d = self.decide(space, cost, state, task, robot)?;
+        let t1 = Instant::now();
+        let path = match &d.goal {
             Ok(g) => {
-                // select() located the robot, so this cannot fail.
+                // decide() located the robot, so this cannot fail.
                 let start = space.locate(robot.position()).unwrap_or(g.area);
                 let req = PlanRequest {
                     start,
                     goal: g.area,
-                    gain: Some(&gain),
-                    blocked: Some(&blocked),
+                    gain: Some(&d.gain),
+                    blocked: Some(&d.blocked),
                     gain_weight: self.config.gain_weight,
                 };
                 self.planner.plan(space, &req)?
             }
             Err(_) => None,
         };
-        let layers = self
-            .config
-            .layers
-            .iter()
-            .zip(&self.windows)
-            .map(|(l, w)| (l.name.clone(), w.map().clone()))
-            .collect();
+        let layers = self.layer_maps().map(|(n, m)| (n.to_string(), m.clone())).collect();
         Ok(Outcome {
             layers,
-            composed,
-            gain,
-            blocked,
-            goal,
+            composed: d.composed,
+            gain: d.gain,
+            blocked: d.blocked,
+            goal: d.goal,
             path,
-            affordance_time,
-            decision_time: t1.elapsed(),
+            affordance_time: d.affordance_time,
+            decision_time: d.select_time + t1.elapsed(),
         })
     }
 }

@@ -7,15 +7,14 @@
 //! joystick noise; once close, they turn to face the target. Now and then they lag and stop
 //! reacting for 0.5–1.5 s. When the straight way is blocked they take stam's planned path.
 //!
-//! **Known limitation:** in doorways barely wider than the inflated robot (the office world's
-//! 1 m doors at 20 cm cells), the expert can wedge itself against the frame and stop following:
-//! mean following distances over 300 s range from 1.9 m to 8.5 m across seeds. The following
-//! experiment (issue 5) needs this fixed before its figures mean anything.
+//! Too close (under d_min), they back away. They steer for the spot in a straight line when
+//! their disc can drive it, else along stam's A* path over the floor's blocked cells, aiming at
+//! the farthest of the next path cells they can reach in a straight line (pure pursuit).
 
-use super::{SimConfig, Unicycle};
+use super::{Floor, SimConfig, Unicycle};
 use crate::geom::{Point2, Pose2, angle_diff};
 use crate::plan::{AStar, PlanRequest};
-use crate::space::{GridSpace, Space, is_lethal};
+use crate::space::Space;
 use rand::Rng;
 use std::collections::VecDeque;
 use std::f64::consts::PI;
@@ -52,25 +51,18 @@ impl Expert {
     }
 
     /// One step, seeing the target at `target` now.
-    pub fn step(
-        &mut self,
-        grid: &GridSpace,
-        cost: &[f32],
-        target: Pose2,
-        cfg: &SimConfig,
-        rng: &mut impl Rng,
-    ) {
+    pub fn step(&mut self, floor: &Floor, target: Pose2, cfg: &SimConfig, rng: &mut impl Rng) {
         self.seen.push_back(target);
         let delay = (cfg.reaction / cfg.dt).round() as usize;
         while self.seen.len() > delay + 1 {
             self.seen.pop_front();
         }
         let Some(&perceived) = self.seen.front() else { return };
-        // Lags.
+        // Lags: the joystick is left where it was, the body coasts.
         if self.lag > 0.0 {
             self.lag -= cfg.dt;
-            let (v, w) = (0.8 * self.body.v, 0.0);
-            self.body.step(grid, cost, v, w, cfg.dt);
+            let v = 0.8 * self.body.v;
+            self.body.step(floor, v, 0.0, cfg.dt);
             return;
         }
         if rng.random::<f64>() < cfg.lag_rate * cfg.dt {
@@ -83,58 +75,58 @@ impl Expert {
             self.distance = rng.random_range(cfg.d_min..=cfg.d_max);
             self.bearing = PI + 0.25 * normal(rng);
         }
+        let grid = floor.grid();
         let mut spot = perceived
             .to_world(Point2::new(self.distance * self.bearing.cos(), self.distance * self.bearing.sin()));
         let here = self.body.pose.position();
-        // A spot in (or too close to) a wall moves to the nearest free cell within 1.5 m.
-        if !super::free_at(grid, cost, spot) {
+        // A spot in (or too close to) a wall moves to the nearest open cell within 1.5 m.
+        if !floor.plannable(spot) {
             let mut near = Vec::new();
             grid.areas_within(spot, 1.5, &mut near);
             if let Some(c) = near
                 .iter()
+                .filter(|&&a| !floor.blocked()[a])
                 .map(|&a| grid.centre(a))
-                .filter(|&c| super::free_at(grid, cost, c))
                 .min_by(|a, b| a.dist2(spot).total_cmp(&b.dist2(spot)))
             {
                 spot = c;
             }
         }
-        // Aim straight at the spot, or along the planned path when a wall is in the way.
-        let mut aim = spot;
-        if !grid.line_of_sight(here, spot)
-            && let (Some(s), Some(g)) = (grid.locate(here), grid.locate(spot))
-        {
-            let blocked: Vec<bool> = cost.iter().map(|&c| is_lethal(c)).collect();
-            let req = PlanRequest { blocked: Some(&blocked), ..PlanRequest::shortest(s, g) };
-            if let Ok(Some(p)) = self.planner.plan(grid, &req) {
-                // The farthest of the next few path cells reachable in a straight line.
-                let ahead = &p.areas[1.min(p.areas.len() - 1)..p.areas.len().min(6)];
-                aim = ahead
-                    .iter()
-                    .rev()
-                    .map(|&a| grid.centre(a))
-                    .find(|&c| grid.line_of_sight(here, c) && super::free_at(grid, cost, c))
-                    .unwrap_or_else(|| grid.centre(ahead[0]));
-            }
-        }
-        let d_aim = aim.dist(here);
+        let aim = self.aim(floor, here, spot);
         let d_target = target.position().dist(here);
         let jitter = 1.0 + cfg.noise * normal(rng);
-        // Arrived means at the spot itself, not at an intermediate aim on the way to it.
-        let (v, w) = if spot.dist(here) > 0.25 {
+        let t = target.position();
+        let facing = angle_diff((t.y - here.y).atan2(t.x - here.x), self.body.pose.heading);
+        let (v, w) = if d_target < cfg.d_min {
+            // Too close: back away while facing the target.
+            (-0.3, (2.0 * facing).clamp(-1.5, 1.5))
+        } else if spot.dist(here) > 0.25 {
+            // Arrived means at the spot itself, not at an intermediate aim on the way to it.
             let bearing = angle_diff((aim.y - here.y).atan2(aim.x - here.x), self.body.pose.heading);
-            let mut v = (0.9 * d_aim.max(0.3)).min(0.9) * (1.0 - (bearing.abs() / 1.2).min(1.0));
-            // Never closer than d_min to the target.
-            if d_target < cfg.d_min {
-                v = v.min(0.0);
-            }
-            (v * jitter, (2.5 * bearing).clamp(-2.0, 2.0) * jitter)
+            let v = (0.9 * aim.dist(here).max(0.3)).min(0.9) * (1.0 - (bearing.abs() / 1.0).min(1.0));
+            (v, (2.5 * bearing).clamp(-2.0, 2.0))
         } else {
             // At the spot: face the target.
-            let t = target.position();
-            let facing = angle_diff((t.y - here.y).atan2(t.x - here.x), self.body.pose.heading);
-            (0.0, (2.0 * facing).clamp(-1.5, 1.5) * jitter)
+            (0.0, (2.0 * facing).clamp(-1.5, 1.5))
         };
-        self.body.step(grid, cost, v, w, cfg.dt);
+        self.body.step(floor, v * jitter, w * jitter, cfg.dt);
+    }
+
+    /// Where to steer for `spot`: the spot itself when the way is clear, else the farthest of the
+    /// next planned cells reachable in a straight line, else the middle of the body's cell.
+    fn aim(&mut self, floor: &Floor, here: Point2, spot: Point2) -> Point2 {
+        if floor.clear_segment(here, spot) {
+            return spot;
+        }
+        let grid = floor.grid();
+        let (Some(s), Some(g)) = (grid.locate(here), grid.locate(spot)) else { return spot };
+        let req = PlanRequest { blocked: Some(floor.blocked()), ..PlanRequest::shortest(s, g) };
+        let Ok(Some(p)) = self.planner.plan(grid, &req) else { return spot };
+        p.areas[1.min(p.areas.len() - 1)..p.areas.len().min(16)]
+            .iter()
+            .rev()
+            .map(|&a| grid.centre(a))
+            .find(|&c| floor.clear_segment(here, c))
+            .unwrap_or_else(|| grid.centre(s))
     }
 }

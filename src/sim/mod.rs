@@ -3,7 +3,8 @@
 //!
 //! | file | what |
 //! | --- | --- |
-//! | `unicycle.rs` | unicycle kinematics at a fixed time step, stopped by the occupancy grid |
+//! | `floor.rs` | the occupancy grid as disc-shaped bodies see it: continuous collisions, the cells planners may use |
+//! | `unicycle.rs` | unicycle kinematics at a fixed time step, stopped by the floor |
 //! | `target.rs` | the target: random reachable waypoints, planned with stam's A*, pure pursuit, stops and turns |
 //! | `expert.rs` | the expert follower: between d_min and d_max, mostly behind and facing the target, with a reaction delay, joystick noise and lags |
 //!
@@ -11,16 +12,17 @@
 //! `stam learn fit --frame target` reads. Every random choice comes from one ChaCha seed.
 
 mod expert;
+mod floor;
 mod target;
 mod unicycle;
 
 pub use expert::Expert;
+pub use floor::Floor;
 pub use target::Wanderer;
 pub use unicycle::Unicycle;
 
-use crate::costmap::{Inflation, costmap};
 use crate::geom::Pose2;
-use crate::space::{GridSpace, Space};
+use crate::space::GridSpace;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -133,23 +135,16 @@ pub fn simulate(
     cfg: &SimConfig,
 ) -> Result<Vec<DemoRow>, SimError> {
     cfg.validate()?;
-    let cost = costmap(
-        grid,
-        &Inflation::new(cfg.radius, cfg.radius + 0.3, 10.0).map_err(|_| SimError {
-            what: "radius",
-            expected: "finite and ≥ 0",
-            value: cfg.radius,
-        })?,
-    );
+    let floor = Floor::new(grid.clone(), cfg.radius);
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-    let mut wanderer = Wanderer::new(grid, &cost, Unicycle::new(target), cfg);
+    let mut wanderer = Wanderer::new(Unicycle::new(target));
     let mut expert = Expert::new(Unicycle::new(follower), cfg, &mut rng);
     let mut rows = Vec::with_capacity(cfg.steps);
     for k in 0..cfg.steps {
         let t = k as f64 * cfg.dt;
         rows.push(DemoRow { t, target: wanderer.body.pose, follower: expert.body.pose });
-        wanderer.step(grid, &cost, cfg, &mut rng);
-        expert.step(grid, &cost, wanderer.body.pose, cfg, &mut rng);
+        wanderer.step(&floor, cfg, &mut rng);
+        expert.step(&floor, wanderer.body.pose, cfg, &mut rng);
     }
     Ok(rows)
 }
@@ -167,11 +162,6 @@ pub fn to_csv(rows: &[DemoRow]) -> String {
         );
     }
     s
-}
-
-/// True when the grid cell at `p` is traversable and not lethal in `cost`.
-pub(crate) fn free_at(grid: &GridSpace, cost: &[f32], p: crate::geom::Point2) -> bool {
-    grid.locate(p).is_some_and(|a| grid.passable(a) && !crate::space::is_lethal(cost[a]))
 }
 
 #[cfg(test)]
@@ -198,6 +188,7 @@ mod tests {
     #[test]
     fn robots_stay_off_walls_and_the_expert_keeps_the_band() {
         let (grid, rows) = demo(1);
+        let floor = Floor::new(grid, SimConfig::default().radius);
         let moved = rows.first().unwrap().target.position().dist(rows.last().unwrap().target.position());
         let travelled: f64 =
             rows.windows(2).map(|w| w[0].target.position().dist(w[1].target.position())).sum();
@@ -205,8 +196,7 @@ mod tests {
         let mut in_band = 0;
         for r in &rows {
             for p in [r.target.position(), r.follower.position()] {
-                let c = grid.locate(p).expect("on the map");
-                assert!(grid.passable(c), "in a wall at {p:?}");
+                assert!(floor.clearance(p, 1.0) > 0.0, "in a wall at {p:?}");
             }
             let d = r.target.position().dist(r.follower.position());
             in_band += usize::from((1.0..=2.6).contains(&d));

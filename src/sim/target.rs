@@ -1,10 +1,10 @@
 //! The target: it picks a random reachable free cell, plans a path there with stam's A*, follows
 //! it by pure pursuit, then stops for a while and picks again.
 
-use super::{SimConfig, Unicycle};
+use super::{Floor, SimConfig, Unicycle};
 use crate::geom::{Point2, angle_diff};
 use crate::plan::{AStar, PlanRequest};
-use crate::space::{GridSpace, Space, is_lethal};
+use crate::space::Space;
 use rand::Rng;
 
 /// The randomly navigating target.
@@ -16,24 +16,23 @@ pub struct Wanderer {
     next: usize,
     pause: f64,
     planner: AStar,
-    blocked: Vec<bool>,
 }
 
 impl Wanderer {
     /// A target at rest.
-    pub fn new(_grid: &GridSpace, cost: &[f32], body: Unicycle, _cfg: &SimConfig) -> Self {
-        let blocked = cost.iter().map(|&c| is_lethal(c)).collect();
-        Self { body, path: Vec::new(), next: 0, pause: 0.0, planner: AStar::new(), blocked }
+    pub fn new(body: Unicycle) -> Self {
+        Self { body, path: Vec::new(), next: 0, pause: 0.0, planner: AStar::new() }
     }
 
-    fn new_goal(&mut self, grid: &GridSpace, rng: &mut impl Rng) {
+    fn new_goal(&mut self, floor: &Floor, rng: &mut impl Rng) {
+        let (grid, blocked) = (floor.grid(), floor.blocked());
         let Some(start) = grid.locate(self.body.pose.position()) else { return };
         for _ in 0..50 {
             let g = rng.random_range(0..grid.len());
-            if self.blocked[g] || grid.centre(g).dist(self.body.pose.position()) < 2.0 {
+            if blocked[g] || grid.centre(g).dist(self.body.pose.position()) < 2.0 {
                 continue;
             }
-            let req = PlanRequest { blocked: Some(&self.blocked), ..PlanRequest::shortest(start, g) };
+            let req = PlanRequest { blocked: Some(blocked), ..PlanRequest::shortest(start, g) };
             if let Ok(Some(p)) = self.planner.plan(grid, &req) {
                 // Every 4th cell is enough for pure pursuit.
                 let mut pts: Vec<Point2> = p.areas.iter().step_by(4).map(|&a| grid.centre(a)).collect();
@@ -46,16 +45,16 @@ impl Wanderer {
     }
 
     /// One step: pause, turn and drive along the current path.
-    pub fn step(&mut self, grid: &GridSpace, cost: &[f32], cfg: &SimConfig, rng: &mut impl Rng) {
+    pub fn step(&mut self, floor: &Floor, cfg: &SimConfig, rng: &mut impl Rng) {
         if self.pause > 0.0 {
             self.pause -= cfg.dt;
-            self.body.step(grid, cost, 0.0, 0.0, cfg.dt);
+            self.body.step(floor, 0.0, 0.0, cfg.dt);
             return;
         }
         if self.next >= self.path.len() {
-            self.new_goal(grid, rng);
+            self.new_goal(floor, rng);
             if self.path.is_empty() {
-                self.body.step(grid, cost, 0.0, 0.0, cfg.dt);
+                self.body.step(floor, 0.0, 0.0, cfg.dt);
                 return;
             }
         }
@@ -77,7 +76,7 @@ impl Wanderer {
         let w = (2.0 * bearing).clamp(-1.5, 1.5);
         // Turn on the spot when the aim is well off the heading.
         let v = if bearing.abs() > 0.8 { 0.0 } else { cfg.target_speed * (1.0 - bearing.abs() / 0.8) };
-        if !self.body.step(grid, cost, v, w, cfg.dt) {
+        if !self.body.step(floor, v, w, cfg.dt) {
             // Blocked (the follower or a corner): try again elsewhere.
             self.path.clear();
         }

@@ -3,6 +3,7 @@
 
 mod cli;
 mod equivalence;
+mod experiment;
 mod learn_reference;
 mod movingai;
 mod rosmaps;

@@ -1,5 +1,4 @@
-//! Pictures of affordance, cost and gain maps (feature `render`): PNG, drawn with plotters and
-//! an embedded DejaVu Sans, so no system font library is needed.
+//! Maps: one value per area drawn over a grid, rooms or a graph, with an overlay.
 //!
 //! A map is coloured with viridis (0 dark blue, 1 yellow) over its representation: grid cells
 //! (averaged into blocks of at most 400 × 400 for big maps; obstacles dark grey), room polygons,
@@ -7,6 +6,7 @@
 //! heading tick), the robot (blue) and the goal (green, facing its heading); a colour bar on
 //! the right; axes in metres.
 
+use super::{RenderError, png};
 use crate::geom::{Point2, Pose2};
 use crate::space::{Space, is_lethal};
 use crate::state::{EntityKind, WorldState};
@@ -14,17 +14,6 @@ use crate::world::Built;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 use std::path::Path;
-use std::sync::Once;
-
-/// A picture could not be drawn or written.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{path}: cannot draw the picture: {message}")]
-pub struct RenderError {
-    /// The file.
-    pub path: String,
-    /// What failed.
-    pub message: String,
-}
 
 /// What to draw over the map.
 #[derive(Debug, Clone, Default)]
@@ -37,19 +26,6 @@ pub struct Overlay<'a> {
     pub goal: Option<Pose2>,
     /// The path's areas.
     pub path: &'a [usize],
-}
-
-static FONT: Once = Once::new();
-
-fn font() {
-    FONT.call_once(|| {
-        // Registering the embedded font cannot fail for a valid TTF; a failure only costs text.
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
-    });
-}
-
-fn colour(v: f32) -> RGBColor {
-    if v.is_nan() { RGBColor(200, 200, 200) } else { ViridisRGB::get_color(v.clamp(0.0, 1.0)) }
 }
 
 /// One panel: a map of one representation.
@@ -82,26 +58,18 @@ pub fn draw_map(
 
 /// Draws the panels side by side into the PNG `path`, each 990 pixels wide.
 pub fn draw_panels(path: &Path, panels: &[Panel]) -> Result<(), RenderError> {
-    let err = |m: String| RenderError { path: path.display().to_string(), message: m };
-    font();
     let h = panels.iter().map(|p| panel_height(p.built)).max().unwrap_or(400);
     let n = panels.len().max(1);
-    // Drawn into a temporary file beside the target, then renamed: never half-written.
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "map".into());
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp.png", std::process::id()));
-    let drawn = (|| {
-        let root = BitMapBackend::new(&tmp, (990 * n as u32, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+    png(path, (990 * n as u32, h), |root| {
         for (panel, area) in panels.iter().zip(root.split_evenly((1, n))) {
             draw_into(&area, panel)?;
         }
-        root.present().map_err(|e| e.to_string())
-    })();
-    let done = drawn.and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
-    if done.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    done.map_err(err)
+        Ok(())
+    })
+}
+
+fn colour(v: f32) -> RGBColor {
+    if v.is_nan() { RGBColor(200, 200, 200) } else { ViridisRGB::get_color(v.clamp(0.0, 1.0)) }
 }
 
 /// The world-space bounds of a picture of `built`.

@@ -82,6 +82,11 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Reproducible experiments of the paper.
+    Experiment {
+        #[command(subcommand)]
+        command: experiment::ExperimentCommand,
+    },
     /// Occupancy maps in the ROS map_server format.
     Map {
         #[command(subcommand)]
@@ -190,6 +195,8 @@ macro_rules! say {
     }};
 }
 
+mod experiment;
+
 fn bad(e: impl std::fmt::Display) -> anyhow::Error {
     BadInput(e.to_string()).into()
 }
@@ -248,6 +255,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(if report.matched == report.problems { ExitCode::SUCCESS } else { ExitCode::from(1) })
         }
         Command::Learn { command } => learn(command),
+        Command::Experiment { command } => experiment::run(command),
         Command::Check { world } => {
             let w = stam::world::load(&world).map_err(bad_at)?;
             let spaces: Vec<String> = w
@@ -270,29 +278,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::Compare { world, out, json } => run_world(&world, out.as_deref(), json, true),
         Command::Simulate { world, steps, seed, d_min, d_max, out } => {
             let w = stam::world::load(&world).map_err(bad_at)?;
-            let grid = w
-                .spaces
-                .iter()
-                .find_map(|(_, b, _)| match b {
-                    stam::world::Built::Grid(g) => Some(g.clone()),
-                    _ => None,
-                })
-                .ok_or_else(|| {
-                    bad(format!("{}: the simulator needs a world with a grid space", world.display()))
-                })?;
-            let target = w.tasks.first().and_then(|t| w.state.entity(&t.target)).map(|e| e.pose);
-            let target = target.ok_or_else(|| {
-                bad(format!("{}: the world needs a task naming the target", world.display()))
-            })?;
-            let cfg = stam::sim::SimConfig {
-                steps,
-                seed,
-                d_min,
-                d_max,
-                radius: w.inflation.inscribed_radius,
-                ..Default::default()
-            };
-            let rows = stam::sim::simulate(&grid, target, w.robot, &cfg).map_err(bad)?;
+            let (fw, radius) = stam::experiment::FollowingWorld::from_world(&w).map_err(bad)?;
+            let cfg = stam::sim::SimConfig { steps, seed, d_min, d_max, radius, ..Default::default() };
+            let rows = stam::sim::simulate(&fw.grid, fw.target, fw.follower, &cfg).map_err(bad)?;
             stam::formats::write_atomically(&out, stam::sim::to_csv(&rows).as_bytes())
                 .map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
             let mean_d = rows.iter().map(|r| r.target.position().dist(r.follower.position())).sum::<f64>()

@@ -1,0 +1,103 @@
+//! `stam simulate` and `stam experiment following` through the binary: the files they write,
+//! the JSON fields, and bad arguments (exit code 2, a message, no panic).
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn stam(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_stam")).args(args).current_dir(root()).output().expect("runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("stam-exp-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d
+}
+
+#[test]
+fn simulated_demonstrations_are_learnable() {
+    let dir = scratch("sim");
+    let csv = dir.join("demo.csv");
+    let csv_s = csv.display().to_string();
+    let out = stam(&["simulate", "worlds/office.ron", "--steps", "1500", "--seed", "3", "--out", &csv_s]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).expect("csv written");
+    assert_eq!(text.lines().count(), 1501, "a header and one row per step");
+    // The expert keeps following in the office's 1 m doors: its mean distance stays in a
+    // following range (it used to wedge in door frames and fall 8 m behind).
+    let said = String::from_utf8_lossy(&out.stdout);
+    let mean: f64 = said
+        .split("mean following distance ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|s| s.parse().ok())
+        .expect("mean distance reported");
+    assert!((1.0..3.0).contains(&mean), "mean following distance {mean} m");
+    let lib = dir.join("lib.ron").display().to_string();
+    let out = stam(&["learn", "fit", &csv_s, "--frame", "target", "--k-max", "3", "--out", &lib]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_small_experiment_writes_its_table_figures_and_data() {
+    let dir = scratch("small");
+    let d = dir.display().to_string();
+    let args =
+        ["experiment", "following", "--runs", "2", "--demos", "2", "--steps", "600", "--max-test", "60"];
+    let out = stam(&[&args[..], &["--json", "--out", &d]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let by = v["by_demos"].as_array().expect("by_demos");
+    assert_eq!(by.len(), 2);
+    for (i, b) in by.iter().enumerate() {
+        assert_eq!(b["demos"], i + 1);
+        for f in
+            ["distance_error_mean", "distance_error_std", "orientation_error_mean", "orientation_error_std"]
+        {
+            let x = b[f].as_f64().unwrap_or(f64::NAN);
+            assert!(x.is_finite() && x >= 0.0, "{f} = {}", b[f]);
+        }
+        assert!(b["orientation_error_mean"].as_f64().is_some_and(|o| o < std::f64::consts::FRAC_PI_2));
+        let methods: Vec<&str> =
+            b["methods"].as_array().expect("methods").iter().filter_map(|m| m["method"].as_str()).collect();
+        assert_eq!(methods, ["designed", "learned_target", "learned_absolute"]);
+    }
+    for f in ["fig3-density.png", "fig4-errors.png", "results.json", "demo-1.csv", "demo-2.csv"] {
+        let bytes = std::fs::read(dir.join(f)).unwrap_or_default();
+        assert!(bytes.len() > 100, "{f} written");
+    }
+    let saved: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("results.json")).expect("results")).expect("json");
+    assert_eq!(saved["by_demos"], v["by_demos"], "results.json holds what was printed");
+    // The text table names every method.
+    let out = stam(&args);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("learned, absolute (paper)") && text.contains("designed"), "{text}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_experiment_arguments_exit_2() {
+    for (args, says) in [
+        (&["--runs", "0"][..], "runs must be at least 1"),
+        (&["--demos", "0"][..], "demos must be at least 1"),
+        (&["--d-min", "2.5", "--d-max", "2.0"][..], "d_max"),
+        (&["--world", "worlds/hospital.ron"][..], "needs a world with a grid space"),
+        (&["--world", "no/such/world.ron"][..], "no/such/world.ron"),
+        (&["--lambda", "1.5"][..], "λ"),
+        (&["--steps", "50"][..], "too few"),
+        (&["--block-seconds=-1"][..], "block_seconds"),
+    ] {
+        let out = stam(&[&["experiment", "following"][..], args].concat());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
