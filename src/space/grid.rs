@@ -476,6 +476,7 @@ impl Space for GridSpace {
         "grid"
     }
 
+    #[inline]
     fn heuristic(&self, a: AreaId, b: AreaId) -> f64 {
         self.octile(a, b)
     }
