@@ -26,7 +26,9 @@ fn bench(c: &mut Criterion) {
     let rows = &demos[0];
     let mut g = c.benchmark_group("experiment");
     g.sample_size(10);
-    g.bench_function("simulate-100s-10Hz", |b| b.iter(|| black_box(record_demonstrations(&fw, &setup).expect("sim"))));
+    g.bench_function("simulate-100s-10Hz", |b| {
+        b.iter(|| black_box(record_demonstrations(&fw, &setup).expect("sim")))
+    });
 
     let train = &rows[..665];
     let x: Vec<f64> = train.iter().flat_map(|r| Frame::Target.features(r.target, r.follower)).collect();
@@ -51,10 +53,15 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let r = &tests[i % tests.len()];
                 i += 1;
-                let state =
-                    WorldState::new(r.t, vec![Entity::new("target", EntityKind::Robot, r.target)], vec![task.clone()])
-                        .expect("state");
-                black_box(stam.decide(&fw.grid, &fw.cost, &state, &task, r.target).expect("decide").goal.is_ok())
+                let state = WorldState::new(
+                    r.t,
+                    vec![Entity::new("target", EntityKind::Robot, r.target)],
+                    vec![task.clone()],
+                )
+                .expect("state");
+                black_box(
+                    stam.decide(&fw.grid, &fw.cost, &state, &task, r.target).expect("decide").goal.is_ok(),
+                )
             })
         });
     }

@@ -279,6 +279,20 @@ impl AStar {
         start: AreaId,
         blocked: Option<&[bool]>,
     ) -> Result<Vec<f64>, PlanError> {
+        self.distances_until(space, start, blocked, |_| false).map(|(d, _)| d)
+    }
+
+    /// Dijkstra from `start` over unblocked areas that stops once it has settled an area for
+    /// which `stop` is true: that area (the nearest such by path length) and the distances of
+    /// the areas settled until then (`f64::INFINITY` for the rest). Without such an area it
+    /// settles everything reachable, as [`AStar::distances`].
+    pub fn distances_until<S: Space + ?Sized>(
+        &mut self,
+        space: &S,
+        start: AreaId,
+        blocked: Option<&[bool]>,
+        mut stop: impl FnMut(AreaId) -> bool,
+    ) -> Result<(Vec<f64>, Option<AreaId>), PlanError> {
         let n = space.len();
         check(&PlanRequest { blocked, ..PlanRequest::shortest(start, start) }, n)?;
         self.reset(n)?;
@@ -287,6 +301,7 @@ impl AStar {
         self.nodes[start] = Node { g: 0.0, parent: NONE, stamp: open };
         self.heap.push(0.0, start as u32);
         let mut steps = std::mem::take(&mut self.steps);
+        let mut hit = None;
         while let Some(area) = self.heap.pop() {
             let a = area as usize;
             let node = &mut self.nodes[a];
@@ -296,6 +311,10 @@ impl AStar {
             node.stamp = open + 1;
             let g = node.g;
             dist[a] = g;
+            if stop(a) {
+                hit = Some(a);
+                break;
+            }
             space.neighbours(a, &mut steps);
             for s in &steps {
                 let b = s.to;
@@ -312,7 +331,7 @@ impl AStar {
             }
         }
         self.steps = steps;
-        Ok(dist)
+        Ok((dist, hit))
     }
 }
 

@@ -176,37 +176,57 @@ pub fn select(space: &dyn Space, input: &SelectInput, params: &SelectParams) -> 
     if unblocked.is_empty() {
         return Err(NoGoal::AllBlocked { candidates: above.len() });
     }
-    let dist = AStar::new()
-        .distances(space, start, Some(input.blocked))
-        .map_err(|e| NoGoal::Invalid(e.to_string()))?;
-    let admissible: Vec<AreaId> = unblocked.iter().copied().filter(|&a| dist[a].is_finite()).collect();
+    // Reachability is a flood fill; path lengths come from a Dijkstra that stops at the first
+    // area that settles the choice, except for the weighted mix, which needs them all.
+    let mut reach = vec![UNSEEN; n];
+    flood(space, start, &mut reach, 0, |b| !input.blocked[b]);
+    let admissible: Vec<AreaId> = unblocked.iter().copied().filter(|&a| reach[a] == 0).collect();
     if admissible.is_empty() {
         return Err(NoGoal::Unreachable { candidates: unblocked.len() });
     }
     let regions = regions(space, &admissible);
     let region_extent = |a: AreaId| regions.extent[regions.of[a] as usize];
-    let best_by = |key: &dyn Fn(AreaId) -> f64| {
-        admissible
-            .iter()
-            .copied()
-            .max_by(|&a, &b| key(a).total_cmp(&key(b)).then_with(|| dist[b].total_cmp(&dist[a])))
-            .unwrap_or(admissible[0])
-    };
     let gain = |a: AreaId| input.gain[a] as f64;
-    let area = match params.criterion {
-        Criterion::TopScore => best_by(&gain),
-        Criterion::Nearest => best_by(&|a| -dist[a]),
-        Criterion::BiggestRegion => {
+    let mut planner = AStar::new();
+    let mut nearest_of = |wanted: &dyn Fn(AreaId) -> bool| {
+        planner
+            .distances_until(space, start, Some(input.blocked), wanted)
+            .map_err(|e| NoGoal::Invalid(e.to_string()))
+    };
+    let (area, dist) = match params.criterion {
+        Criterion::TopScore | Criterion::BiggestRegion => {
+            // The best gain (in the biggest region, for that criterion); ties go to the nearest.
             let biggest = regions.biggest();
-            best_by(&|a| if regions.of[a] as usize == biggest { gain(a) } else { f64::NEG_INFINITY })
+            let eligible =
+                |a: AreaId| params.criterion == Criterion::TopScore || regions.of[a] as usize == biggest;
+            let best = admissible.iter().filter(|&&a| eligible(a)).map(|&a| gain(a)).fold(f64::MIN, f64::max);
+            let (dist, hit) = nearest_of(&|a| {
+                reach[a] == 0
+                    && !input.blocked[a]
+                    && input.likelihood[a] >= params.threshold
+                    && eligible(a)
+                    && gain(a) == best
+            })?;
+            (hit.unwrap_or(admissible[0]), dist)
+        }
+        Criterion::Nearest => {
+            let (dist, hit) = nearest_of(&|a| !input.blocked[a] && input.likelihood[a] >= params.threshold)?;
+            (hit.unwrap_or(admissible[0]), dist)
         }
         Criterion::Weighted { score, nearness, region } => {
+            let (dist, _) = nearest_of(&|_| false)?;
             let gmax = admissible.iter().map(|&a| gain(a)).fold(0.0, f64::max).max(1e-12);
             let dmax = admissible.iter().map(|&a| dist[a]).fold(0.0, f64::max).max(1e-12);
             let emax = regions.extent.iter().copied().fold(0.0, f64::max).max(1e-12);
-            best_by(&|a| {
+            let key = |a: AreaId| {
                 score * gain(a) / gmax + nearness * (1.0 - dist[a] / dmax) + region * region_extent(a) / emax
-            })
+            };
+            let area = admissible
+                .iter()
+                .copied()
+                .max_by(|&a, &b| key(a).total_cmp(&key(b)).then_with(|| dist[b].total_cmp(&dist[a])))
+                .unwrap_or(admissible[0]);
+            (area, dist)
         }
     };
     let c = space.centre(area);
@@ -239,35 +259,46 @@ impl Regions {
     }
 }
 
+const OUT: u32 = u32::MAX;
+const UNSEEN: u32 = u32::MAX - 1;
+
+/// Gives `label` to `seed` and to every area reachable from it through areas that are still
+/// [`UNSEEN`] in `of` and for which `inside` holds; returns their total extent.
+fn flood(
+    space: &dyn Space,
+    seed: AreaId,
+    of: &mut [u32],
+    label: u32,
+    inside: impl Fn(AreaId) -> bool,
+) -> f64 {
+    let mut stack = vec![seed];
+    let mut steps: Vec<Step> = Vec::new();
+    let mut total = 0.0;
+    of[seed] = label;
+    while let Some(a) = stack.pop() {
+        total += space.extent(a);
+        space.neighbours(a, &mut steps);
+        for s in &steps {
+            if of[s.to] == UNSEEN && inside(s.to) {
+                of[s.to] = label;
+                stack.push(s.to);
+            }
+        }
+    }
+    total
+}
+
 fn regions(space: &dyn Space, members: &[AreaId]) -> Regions {
-    const OUT: u32 = u32::MAX;
-    const UNSEEN: u32 = u32::MAX - 1;
     let mut of = vec![OUT; space.len()];
     for &a in members {
         of[a] = UNSEEN;
     }
     let mut extent = Vec::new();
-    let mut stack = Vec::new();
-    let mut steps: Vec<Step> = Vec::new();
     for &seed in members {
-        if of[seed] != UNSEEN {
-            continue;
+        if of[seed] == UNSEEN {
+            let r = extent.len() as u32;
+            extent.push(flood(space, seed, &mut of, r, |_| true));
         }
-        let r = extent.len() as u32;
-        let mut total = 0.0;
-        of[seed] = r;
-        stack.push(seed);
-        while let Some(a) = stack.pop() {
-            total += space.extent(a);
-            space.neighbours(a, &mut steps);
-            for s in &steps {
-                if of[s.to] == UNSEEN {
-                    of[s.to] = r;
-                    stack.push(s.to);
-                }
-            }
-        }
-        extent.push(total);
     }
     Regions { of, extent }
 }
@@ -365,5 +396,57 @@ mod tests {
         assert!(matches!(select(&g, &i, &SelectParams::default()), Err(NoGoal::RobotOutside { .. })));
         let bad = SelectParams { threshold: f32::NAN, ..Default::default() };
         assert!(matches!(select(&g, &i, &bad), Err(NoGoal::Invalid(_))));
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// The early-stopping selection agrees with choosing over a full Dijkstra: the same best
+        /// gain (in the biggest region for that criterion), at the smallest path length among
+        /// the areas that tie with it; the nearest admissible area for `Nearest`.
+        #[test]
+        fn early_stop_agrees_with_a_full_search(
+            walls in proptest::collection::vec(proptest::bool::weighted(0.2), 144),
+            blocked in proptest::collection::vec(proptest::bool::weighted(0.1), 144),
+            levels in proptest::collection::vec(0u8..4, 144),
+            robot in 0usize..144,
+        ) {
+            let rows: Vec<String> = (0..12)
+                .map(|r| (0..12).map(|c| if walls[r * 12 + c] { '#' } else { '.' }).collect())
+                .collect();
+            let rows: Vec<&str> = rows.iter().map(String::as_str).collect();
+            let g = GridSpace::from_ascii(&rows, 1.0, Point2::default(), ".", "").unwrap();
+            let l: Vec<f32> = levels.iter().map(|&v| v as f32 / 3.0).collect();
+            let gain: Vec<f32> = levels.iter().map(|&v| 0.25 * v as f32).collect();
+            let c = g.centre(robot);
+            let input = SelectInput { likelihood: &l, gain: &gain, blocked: &blocked, robot: Pose2::new(c.x, c.y, 0.0), target: None };
+            let dist = AStar::new().distances(&g, robot, Some(&blocked)).unwrap();
+            let admissible: Vec<AreaId> =
+                (0..g.len()).filter(|&a| l[a] >= 0.5 && !blocked[a] && dist[a].is_finite()).collect();
+            for criterion in [Criterion::TopScore, Criterion::Nearest, Criterion::BiggestRegion] {
+                let got = select(&g, &input, &SelectParams { threshold: 0.5, criterion });
+                if admissible.is_empty() {
+                    proptest::prop_assert!(got.is_err());
+                    continue;
+                }
+                let goal = got.unwrap();
+                proptest::prop_assert!((goal.path_distance - dist[goal.area]).abs() < 1e-9);
+                let pool: Vec<AreaId> = match criterion {
+                    Criterion::BiggestRegion => {
+                        let r = regions(&g, &admissible);
+                        let b = r.biggest();
+                        admissible.iter().copied().filter(|&a| r.of[a] as usize == b).collect()
+                    }
+                    _ => admissible.clone(),
+                };
+                let want_gain = pool.iter().map(|&a| gain[a]).fold(f32::MIN, f32::max);
+                let tied: Vec<AreaId> = match criterion {
+                    Criterion::Nearest => admissible.clone(),
+                    _ => pool.iter().copied().filter(|&a| gain[a] == want_gain).collect(),
+                };
+                let want_dist = tied.iter().map(|&a| dist[a]).fold(f64::INFINITY, f64::min);
+                proptest::prop_assert!(tied.contains(&goal.area), "{criterion:?}: {} not among the best", goal.area);
+                proptest::prop_assert!((goal.path_distance - want_dist).abs() < 1e-9, "{criterion:?}");
+            }
+        }
     }
 }

@@ -397,12 +397,7 @@ type Made = (Vec<Layer>, Option<Learned>, Option<usize>);
 
 /// The STA layers `method` makes from `train` (composed by φ = product), with the learned
 /// signature and the number of components BIC chose.
-fn make_layer(
-    method: Method,
-    setup: &FollowingSetup,
-    train: &[&DemoRow],
-    seed: u64,
-) -> Result<Made, Error> {
+fn make_layer(method: Method, setup: &FollowingSetup, train: &[&DemoRow], seed: u64) -> Result<Made, Error> {
     let Some(frame) = method.frame() else {
         let band = DistanceBand::new(setup.sim.d_min, setup.sim.d_max, 0.6)?;
         let behind = BearingSector { use_motion: false, ..BearingSector::behind(0.6, 1.2)? };
