@@ -5,7 +5,7 @@
 //! distance drawn in [d_min, d_max] and a bearing near "behind" (both drift slowly, and are
 //! redrawn now and then). They drive towards it with a proportional command, multiplied by
 //! joystick noise; once close, they turn to face the target. Now and then they lag and stop
-//! reacting for 0.5–1.5 s. When the straight way is blocked they take stam's planned path.
+//! reacting for 0.5–1.5 s.
 //!
 //! Too close (under d_min), they back away. They steer for the spot in a straight line when
 //! their disc can drive it, else along stam's A* path over the floor's blocked cells, aiming at
