@@ -84,10 +84,19 @@ fn bad_worlds_exit_2_with_the_place_and_the_reason() {
 #[test]
 #[ignore = "reads ../shared/data"]
 fn namespaced_urdf_is_rejected_as_xacro() {
-    let out = stam(&["check", "namespaced-urdf.ron"], &root().join("tests/bad-worlds"));
+    // The bad world names the shared URDF relative to a checkout beside `shared/`; point it at
+    // the shared data folder wherever that is ($STAM_SHARED_DATA).
+    let text = std::fs::read_to_string(root().join("tests/bad-worlds/namespaced-urdf.ron")).expect("read");
+    let urdf = crate::shared_data().join("urdf");
+    let text = text.replace("../../../shared/data/urdf", &urdf.display().to_string());
+    let dir = std::env::temp_dir().join(format!("stam-xacro-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    std::fs::write(dir.join("namespaced-urdf.ron"), text).expect("write");
+    let out = stam(&["check", "namespaced-urdf.ron"], &dir);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2));
     assert!(err.contains("unexpanded xacro") && err.contains("turtlebot3_burger_namespaced.urdf:"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
