@@ -9,6 +9,8 @@
 //!    signature θ, the rest test it. The shuffle is of single samples (the paper's reading), or
 //!    of blocks of `block_seconds` of one demonstration: at 10 Hz a test sample otherwise has
 //!    training samples 0.1 s before and after it, which flatters a model that memorises places.
+//!    With `held_out`, every n is tested on one more demonstration that none trains on, so the
+//!    test set stays the same as the training data grows.
 //! 3. **Methods.** Each [`Method`] makes a STA from the training part: the designed signature
 //!    (distance band × bearing sector behind, no learning), or a Gaussian mixture fitted by EM
 //!    with k = 1..=k_max chosen by BIC, in the target's frame or in the paper's absolute one.
@@ -145,6 +147,9 @@ pub struct FollowingSetup {
     /// many seconds of one demonstration, so that no test sample has a training sample 0.1 s
     /// away. `None`: samples.
     pub block_seconds: Option<f64>,
+    /// Test every n on one more demonstration that no n trains on, instead of on the rest of
+    /// the split: the test set then stays the same while the training data grows.
+    pub held_out: bool,
     /// λ of the gain map.
     pub lambda: f64,
     /// Smallest A_E of an admissible pose.
@@ -170,6 +175,7 @@ impl FollowingSetup {
             train_fraction: 0.7,
             max_test: None,
             block_seconds: None,
+            held_out: false,
             lambda: 0.3,
             threshold: 0.5,
             k_max: 8,
@@ -279,14 +285,14 @@ pub struct Report {
     pub demo_mean_distance: Vec<f64>,
 }
 
-/// Records the demonstrations: demonstration i (0-based) is a simulation with seed
-/// `sub_seed(setup.seed, [0, i])`.
+/// Records the demonstrations (one more when `held_out`): demonstration i (0-based) is a
+/// simulation with seed `sub_seed(setup.seed, [0, i])`.
 pub fn record_demonstrations(
     world: &FollowingWorld,
     setup: &FollowingSetup,
 ) -> Result<Vec<Vec<DemoRow>>, Error> {
     setup.validate()?;
-    (0..setup.demos)
+    (0..setup.demos + usize::from(setup.held_out))
         .into_par_iter()
         .map(|i| {
             let cfg = SimConfig { seed: sub_seed(setup.seed, &[0, i as u64]), ..setup.sim.clone() };
@@ -315,11 +321,11 @@ pub fn run_following(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Report, Error> {
     setup.validate()?;
-    if demos.len() < setup.demos {
+    let needed = setup.demos + usize::from(setup.held_out);
+    if demos.len() < needed {
         return Err(Error::Parameter(format!(
-            "{} demonstrations given, the setup needs {}",
-            demos.len(),
-            setup.demos
+            "{} demonstrations given, the setup needs {needed}",
+            demos.len()
         )));
     }
     let jobs: Vec<(usize, usize, Method)> = (1..=setup.demos)
@@ -376,7 +382,7 @@ pub fn run_following(
     }
     let demo_mean_distance = demos
         .iter()
-        .take(setup.demos)
+        .take(needed)
         .map(|d| {
             mean_std(&d.iter().map(|r| r.target.position().dist(r.follower.position())).collect::<Vec<_>>()).0
         })
@@ -388,7 +394,7 @@ pub fn run_following(
 fn split_sizes(demos: &[Vec<DemoRow>], n: usize, setup: &FollowingSetup) -> (usize, usize) {
     let total: usize = demos[..n].iter().map(Vec::len).sum();
     let train = ((total as f64 * setup.train_fraction).round() as usize).clamp(1, total.saturating_sub(1));
-    let test = total - train;
+    let test = if setup.held_out { demos[setup.demos].len() } else { total - train };
     (train, setup.max_test.map_or(test, |m| test.min(m)))
 }
 
@@ -437,7 +443,16 @@ fn job(
         }
     };
     let (train, test) = split_sizes(demos, n, setup);
-    let (train_rows, test_rows) = (&rows[..train], &rows[train..train + test]);
+    let held_out: Vec<&DemoRow> = if setup.held_out {
+        let mut t: Vec<&DemoRow> = demos[setup.demos].iter().collect();
+        t.shuffle(&mut rng);
+        t.truncate(test);
+        t
+    } else {
+        Vec::new()
+    };
+    let train_rows = &rows[..train];
+    let test_rows = if setup.held_out { &held_out[..] } else { &rows[train..train + test] };
     let fit_seed = sub_seed(setup.seed, &[2, n as u64, run as u64, method as u64]);
     let (layers, model, components) = make_layer(method, setup, train_rows, fit_seed)?;
     let mut config = Config::new(layers);
@@ -530,6 +545,20 @@ mod tests {
         let b1 = run_following(&w, &blocks, &demos, &|_, _| {}).unwrap();
         assert_ne!(b1.by_demos, r.by_demos);
         assert_eq!(b1.by_demos, run_following(&w, &blocks, &demos, &|_, _| {}).unwrap().by_demos);
+        // A held-out demonstration tests every n on the same samples.
+        let held = FollowingSetup { held_out: true, ..setup.clone() };
+        let demos3 = record_demonstrations(&w, &held).unwrap();
+        assert_eq!(demos3.len(), 3);
+        let h = run_following(&w, &held, &demos3, &|_, _| {}).unwrap();
+        assert!(h.by_demos.iter().all(|b| b.test_samples == 40));
+        for b in &h.by_demos {
+            // On an expert the model has not seen, the learned distance beats the designed band's.
+            let (designed, learned) = (&b.methods[0], &b.methods[1]);
+            assert!(learned.distance_error_mean < 1.0, "{learned:?}");
+            assert!(learned.distance_error_mean < designed.distance_error_mean, "{learned:?} {designed:?}");
+        }
+        assert_eq!(h.demo_mean_distance.len(), 3);
+        assert!(run_following(&w, &held, &demos, &|_, _| {}).is_err(), "the held-out one is missing");
         let again = run_following(&w, &setup, &demos, &|_, _| {}).unwrap();
         assert_eq!(r.by_demos, again.by_demos);
         // On one thread the same.

@@ -101,3 +101,29 @@ fn bad_experiment_arguments_exit_2() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn a_held_out_demonstration_tests_every_n() {
+    let args = [
+        "experiment",
+        "following",
+        "--runs",
+        "2",
+        "--demos",
+        "2",
+        "--steps",
+        "600",
+        "--max-test",
+        "50",
+        "--held-out",
+        "--json",
+    ];
+    let out = stam(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(v["setup"]["test"], "held-out demonstration 3");
+    assert_eq!(v["demo_mean_distance"].as_array().map(Vec::len), Some(3));
+    for b in v["by_demos"].as_array().expect("by_demos") {
+        assert_eq!(b["test_samples"], 50);
+    }
+}

@@ -54,6 +54,10 @@ pub struct FollowingArgs {
     /// samples (no test sample then has a training sample 0.1 s away).
     #[arg(long)]
     block_seconds: Option<f64>,
+    /// Test every n on one more demonstration that no n trains on (the test set then stays the
+    /// same as the demonstrations grow).
+    #[arg(long)]
+    held_out: bool,
     /// Write the figures (PNG), the demonstrations (CSV) and the results (JSON) here.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -82,6 +86,7 @@ fn following(a: FollowingArgs) -> Result<ExitCode> {
     setup.lambda = a.lambda;
     setup.max_test = a.max_test;
     setup.block_seconds = a.block_seconds;
+    setup.held_out = a.held_out;
     setup.validate().map_err(|e| bad(format!("{e} (see stam experiment following --help)")))?;
     if let Some(dir) = &a.out {
         std::fs::create_dir_all(dir)
@@ -161,7 +166,8 @@ fn to_json(world: &Path, s: &FollowingSetup, r: &Report, seconds: f64) -> serde_
             "demos": s.demos, "runs": s.runs, "seed": s.seed, "steps_per_demo": s.sim.steps,
             "dt": s.sim.dt, "warmup_s": s.warmup, "d_min": s.sim.d_min, "d_max": s.sim.d_max,
             "train_fraction": s.train_fraction, "max_test": s.max_test,
-            "split": match s.block_seconds { None => "samples".to_string(), Some(b) => format!("blocks of {b} s") }, "lambda": s.lambda,
+            "split": match s.block_seconds { None => "samples".to_string(), Some(b) => format!("blocks of {b} s") },
+            "test": if s.held_out { format!("held-out demonstration {}", s.demos + 1) } else { "the rest of the split".to_string() }, "lambda": s.lambda,
             "threshold": s.threshold, "k_max": s.k_max, "n_init": s.n_init,
             "criterion": "top score", "std": "sample (n − 1) over the runs' mean errors",
         },
@@ -183,6 +189,9 @@ fn print_table(world: &Path, s: &FollowingSetup, r: &Report, seconds: f64, out: 
         s.block_seconds.map_or(" by sample".to_string(), |b| format!(" by {b} s blocks")),
         s.lambda
     )?;
+    if s.held_out {
+        say!("every n is tested on demonstration {}, which no n trains on", s.demos + 1)?;
+    }
     let d: Vec<String> = r.demo_mean_distance.iter().map(|d| format!("{d:.2}")).collect();
     say!("expert's mean distance to the target per demonstration: {} m", d.join(", "))?;
     say!("errors: mean ± std over the runs of each run's mean error")?;
