@@ -38,9 +38,14 @@ const UNIT: f64 = 1e6;
 /// The pathfinding crate's A* over the same grid and moves.
 fn pathfinding_length(map: &GridSpace, s: usize, t: usize, steps: &mut Vec<Step>) -> Option<u64> {
     let h = |a: usize| (map.heuristic(a, t) * UNIT).floor() as u64;
+    // At most 8 moves: an array, so the baseline pays no allocation per expansion.
     let succ = |&a: &usize| {
         map.neighbours(a, steps);
-        steps.iter().map(|s| (s.to, (s.length * UNIT).round() as u64)).collect::<Vec<_>>()
+        let mut out = [(0usize, 0u64); 8];
+        for (o, s) in out.iter_mut().zip(steps.iter()) {
+            *o = (s.to, (s.length * UNIT).round() as u64);
+        }
+        out.into_iter().take(steps.len())
     };
     pathfinding::directed::astar::astar(&s, succ, |&a| h(a), |&a| a == t).map(|(_, c)| c)
 }
