@@ -1,7 +1,7 @@
 //! The gain map m(cost, likelihood, λ) = λ(1 − cost) + (1 − λ)·likelihood (paper, Eq. 1).
 //!
 //! λ = 1 is a plain costmap (only navigability counts), λ = 0 only the affordance. An area the
-//! robot cannot enter ([`is_lethal`](crate::space::is_lethal) cost) has gain 0 whatever its
+//! robot cannot enter ([`is_lethal`] cost) has gain 0 whatever its
 //! likelihood.
 
 use crate::map::AreaMap;
