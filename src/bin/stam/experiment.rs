@@ -99,7 +99,7 @@ fn following(a: FollowingArgs) -> Result<ExitCode> {
     let bar = indicatif::ProgressBar::new(jobs as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template(
-            "{prefix} [{bar:40}] {pos}/{len} fits · {elapsed} (eta {eta})",
+            "{prefix} [{bar:40}] {pos}/{len} (n, run, method) jobs · {elapsed} (eta {eta})",
         )
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
         .progress_chars("=> "),
