@@ -13,6 +13,20 @@
 //!
 //! [`AStar`] keeps its scratch arrays between queries and resets them with a generation
 //! counter, so a query touches only the areas it visits.
+//!
+//! Two things make it faster without changing the cost it finds:
+//!
+//! - **Corridors** ([`Space::is_corridor`]: areas with exactly two moves, such as a maze's
+//!   passages or a doorway) are walked, not queued. Reaching a corridor area with a better g,
+//!   the search follows the corridor in place while g keeps improving, and queues only the area
+//!   where it ends (a junction, or the goal). A corridor area can only pass g on to its other
+//!   end, so this is A* on the graph with corridors contracted to edges, whose optimal paths are
+//!   the same. A property test holds the costs to those of plain A* on maze-like grids.
+//! - **Ties** between equal f go to the larger g (the queue orders by f − 10⁻¹²·g). This
+//!   follows one of many equally short paths instead of widening over all of them. Distinct path
+//!   lengths on a grid, a + b√2 cells, differ by far more than 10⁻¹²·g, so the order of
+//!   different f values is kept. With gains the cost found is within a factor 1 + 10⁻¹² of the
+//!   optimum.
 
 use crate::space::{AreaId, Space, Step};
 
@@ -159,6 +173,11 @@ impl RadixHeap {
 
 const NONE: u32 = u32::MAX;
 
+/// Ties between equal f go to the larger g: A* orders by f − TIE·g (see the module docs). On a
+/// grid, distinct path lengths a + b√2 (in cells) differ by far more than TIE·g, so the order of
+/// different f values is kept and float noise no longer decides among equal ones.
+const TIE: f64 = 1e-12;
+
 /// Per-area search state, kept together so a visit touches one cache line.
 #[derive(Debug, Clone, Copy)]
 struct Node {
@@ -175,6 +194,7 @@ pub struct AStar {
     generation: u32,
     heap: RadixHeap,
     steps: Vec<Step>,
+    ahead: Vec<Step>,
 }
 
 impl AStar {
@@ -219,9 +239,17 @@ impl AStar {
         }
         let w = req.gain_weight;
         let (goal, open) = (req.goal, self.open_gen());
+        let step_cost = |length: f64, edge: f32, to: AreaId| {
+            let mut c = length * (1.0 + edge as f64);
+            if let Some(gain) = req.gain {
+                c += length * w * (1.0 - gain[to] as f64);
+            }
+            c
+        };
         self.nodes[req.start] = Node { g: 0.0, parent: NONE, stamp: open };
         self.heap.push(space.heuristic(req.start, goal), req.start as u32);
         let mut steps = std::mem::take(&mut self.steps);
+        let mut ahead = std::mem::take(&mut self.ahead);
         let mut expanded = 0;
         let mut found = false;
         while let Some(area) = self.heap.pop() {
@@ -243,19 +271,48 @@ impl AStar {
                 if req.blocked.is_some_and(|bl| bl[b]) {
                     continue;
                 }
-                let mut c = s.length * (1.0 + s.cost as f64);
-                if let Some(gain) = req.gain {
-                    c += s.length * w * (1.0 - gain[b] as f64);
-                }
-                let nb = g + c;
+                let nb = g + step_cost(s.length, s.cost, b);
                 let nd = &mut self.nodes[b];
                 if nd.stamp == open + 1 || (nd.stamp == open && nb >= nd.g) {
                     continue;
                 }
                 *nd = Node { g: nb, parent: area, stamp: open };
-                self.heap.push(nb + space.heuristic(b, goal), b as u32);
+                if b == goal || !space.is_corridor(b) {
+                    self.heap.push(nb * (1.0 - TIE) + space.heuristic(b, goal), b as u32);
+                    continue;
+                }
+                // Along a corridor: follow it to its end instead of queueing every area of it.
+                // Its areas are never queued; only where it ends (a junction, or the goal) is.
+                let (mut prev, mut cur, mut gc) = (a, b, nb);
+                loop {
+                    space.neighbours(cur, &mut ahead);
+                    let mut others = ahead.iter().filter(|t| t.to != prev);
+                    let (Some(next), None) = (others.next(), others.next()) else {
+                        // Entered other than by one of its two moves (from a start inside a
+                        // wall): queue it as any other area.
+                        self.heap.push(gc * (1.0 - TIE) + space.heuristic(cur, goal), cur as u32);
+                        break;
+                    };
+                    let c = next.to;
+                    if req.blocked.is_some_and(|bl| bl[c]) {
+                        break;
+                    }
+                    let g2 = gc + step_cost(next.length, next.cost, c);
+                    let nd = &mut self.nodes[c];
+                    if nd.stamp == open + 1 || (nd.stamp == open && g2 >= nd.g) {
+                        break; // the far side is reached as cheaply already
+                    }
+                    *nd = Node { g: g2, parent: cur as u32, stamp: open };
+                    expanded += 1;
+                    (prev, cur, gc) = (cur, c, g2);
+                    if cur == goal || !space.is_corridor(cur) {
+                        self.heap.push(gc * (1.0 - TIE) + space.heuristic(cur, goal), cur as u32);
+                        break;
+                    }
+                }
             }
         }
+        self.ahead = ahead;
         self.steps = steps;
         if !found {
             return Ok(None);
@@ -465,6 +522,96 @@ mod tests {
                 }
                 prop_assert!(path.length + 1e-9 >= g.centre(s).dist(g.centre(t)));
                 prop_assert!(path.cost + 1e-9 >= path.length);
+            }
+        }
+    }
+
+    /// The same grid without corridors: the planner then queues every area.
+    struct Plain<'a>(&'a GridSpace);
+
+    impl Space for Plain<'_> {
+        fn len(&self) -> usize {
+            self.0.len()
+        }
+        fn centre(&self, a: AreaId) -> Point2 {
+            self.0.centre(a)
+        }
+        fn extent(&self, a: AreaId) -> f64 {
+            self.0.extent(a)
+        }
+        fn label(&self, a: AreaId) -> Option<&str> {
+            self.0.label(a)
+        }
+        fn static_cost(&self, a: AreaId) -> f32 {
+            self.0.static_cost(a)
+        }
+        fn neighbours(&self, a: AreaId, out: &mut Vec<Step>) {
+            self.0.neighbours(a, out)
+        }
+        fn locate(&self, p: Point2) -> Option<AreaId> {
+            self.0.locate(p)
+        }
+        fn line_of_sight(&self, a: Point2, b: Point2) -> bool {
+            self.0.line_of_sight(a, b)
+        }
+        fn kind(&self) -> &'static str {
+            "plain grid"
+        }
+        fn heuristic(&self, a: AreaId, b: AreaId) -> f64 {
+            self.0.heuristic(a, b)
+        }
+    }
+
+    #[test]
+    fn corridors_are_found_and_walked() {
+        // A one-cell corridor from the room on the left to the one on the right.
+        let g = grid(&["###########", "#..#####..#", "#.........#", "#..#####..#", "###########"]);
+        assert!(g.is_corridor(g.id(5, 2)) && !g.is_corridor(g.id(1, 2)) && !g.is_corridor(g.id(2, 2)));
+        let req = PlanRequest::shortest(g.id(1, 1), g.id(9, 3));
+        let walked = AStar::new().plan(&g, &req).unwrap().unwrap();
+        let queued = AStar::new().plan(&Plain(&g), &req).unwrap().unwrap();
+        assert!((walked.length - queued.length).abs() < 1e-12);
+        let mut steps = Vec::new();
+        for w in walked.areas.windows(2) {
+            g.neighbours(w[0], &mut steps);
+            assert!(steps.iter().any(|s| s.to == w[1]), "{} → {} is not a move", w[0], w[1]);
+        }
+        // A goal inside the corridor, and a corridor blocked half way.
+        let inside = PlanRequest::shortest(g.id(1, 1), g.id(5, 2));
+        assert_eq!(AStar::new().plan(&g, &inside).unwrap().unwrap().areas.last(), Some(&g.id(5, 2)));
+        let mut blocked = vec![false; g.len()];
+        blocked[g.id(6, 2)] = true;
+        let req = PlanRequest { blocked: Some(&blocked), ..req };
+        assert!(AStar::new().plan(&g, &req).unwrap().is_none());
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(128))]
+        /// Walking corridors changes no cost: on maze-like grids (a third of the cells walls),
+        /// with gains, blocks and any start and goal, the planner finds the cost it finds when
+        /// it queues every area, and a path of moves.
+        #[test]
+        fn corridor_walks_keep_costs_optimal(
+            walls in proptest::collection::vec(proptest::bool::weighted(0.35), 196),
+            gains in proptest::collection::vec(0.0f32..=1.0, 196),
+            blocked in proptest::collection::vec(proptest::bool::weighted(0.05), 196),
+            s in 0usize..196, t in 0usize..196, w in 0.0f64..4.0,
+        ) {
+            let occ = walls.iter().map(|&c| if c { crate::space::Occupancy::Occupied } else { crate::space::Occupancy::Free }).collect();
+            let g = GridSpace::new(14, 14, 1.0, Point2::default(), occ, Default::default()).unwrap();
+            let req = PlanRequest { start: s, goal: t, gain: Some(&gains), blocked: Some(&blocked), gain_weight: w };
+            let walked = AStar::new().plan(&g, &req).unwrap();
+            let queued = AStar::new().plan(&Plain(&g), &req).unwrap();
+            prop_assert_eq!(walked.is_some(), queued.is_some());
+            if let (Some(a), Some(b)) = (walked, queued) {
+                prop_assert!((a.cost - b.cost).abs() <= 1e-9 * b.cost.max(1.0), "{} vs {}", a.cost, b.cost);
+                let mut steps = Vec::new();
+                for p in a.areas.windows(2) {
+                    g.neighbours(p[0], &mut steps);
+                    prop_assert!(steps.iter().any(|s| s.to == p[1]));
+                }
+                prop_assert_eq!(a.areas.first(), Some(&s));
+                prop_assert_eq!(a.areas.last(), Some(&t));
             }
         }
     }

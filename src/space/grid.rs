@@ -43,7 +43,9 @@ pub struct GridSpace {
     resolution: f64,
     origin: Point2,
     cells: Vec<Occupancy>,
-    passable: Vec<bool>,
+    /// Per cell: [`PASSABLE`], and [`CORRIDOR`] when it has exactly two moves. One byte, so the
+    /// planner's corridor test reads the byte the move test just read.
+    flags: Vec<u8>,
     unknown: UnknownPolicy,
     labels: Vec<u16>,
     label_names: Vec<String>,
@@ -52,6 +54,11 @@ pub struct GridSpace {
     /// Static cost of traversable cells in [0, 1) (map_server `scale` and `raw` maps).
     cell_cost: Option<Vec<f32>>,
 }
+
+/// [`GridSpace`] cell flag: the robot's centre may stand here.
+const PASSABLE: u8 = 1;
+/// [`GridSpace`] cell flag: exactly two moves lead out (see [`Space::is_corridor`]).
+const CORRIDOR: u8 = 2;
 
 impl GridSpace {
     /// A grid of `width × height` cells (row-major, row 0 at the bottom), `resolution` metres
@@ -90,20 +97,21 @@ impl GridSpace {
                 value: c as f64,
             });
         }
-        let passable = cells.iter().map(|&c| traversable(c, unknown)).collect();
+        let flags = cells.iter().map(|&c| if traversable(c, unknown) { PASSABLE } else { 0 }).collect();
         Ok(Self {
             width,
             height,
             resolution,
             origin,
             cells,
-            passable,
+            flags,
             unknown,
             labels: vec![0; expected],
             label_names: Vec::new(),
             inv_width: 1.0 / width as f64,
             cell_cost: None,
-        })
+        }
+        .with_corridors())
     }
 
     /// A grid from text rows, top row first (as a picture reads): `free` characters are free,
@@ -208,8 +216,62 @@ impl GridSpace {
     }
     /// Whether the robot's centre may stand in the cell (ignores inflation).
     pub fn passable(&self, a: AreaId) -> bool {
-        self.passable[a]
+        self.flags[a] & PASSABLE != 0
     }
+    /// Calls `visit(to, length)` for every move out of `a`: 8-connected, orthogonal steps
+    /// `res` long and diagonal ones `√2·res`, a diagonal only when both cells it passes are
+    /// traversable.
+    #[inline]
+    fn moves(&self, a: AreaId, mut visit: impl FnMut(AreaId, f64)) {
+        let w = self.width;
+        let (i, j) = self.cell(a);
+        let p = |c: AreaId| self.flags[c] & PASSABLE != 0;
+        let res = self.resolution;
+        let diag = res * SQRT_2;
+        let left = i > 0 && p(a - 1);
+        let right = i + 1 < w && p(a + 1);
+        let down = j > 0 && p(a - w);
+        let up = j + 1 < self.height && p(a + w);
+        if left {
+            visit(a - 1, res);
+        }
+        if right {
+            visit(a + 1, res);
+        }
+        if down {
+            visit(a - w, res);
+        }
+        if up {
+            visit(a + w, res);
+        }
+        if left && down && p(a - w - 1) {
+            visit(a - w - 1, diag);
+        }
+        if right && down && p(a - w + 1) {
+            visit(a - w + 1, diag);
+        }
+        if left && up && p(a + w - 1) {
+            visit(a + w - 1, diag);
+        }
+        if right && up && p(a + w + 1) {
+            visit(a + w + 1, diag);
+        }
+    }
+
+    /// Marks the traversable cells with exactly two moves as corridors.
+    fn with_corridors(mut self) -> Self {
+        for a in 0..self.flags.len() {
+            if self.flags[a] & PASSABLE != 0 {
+                let mut n = 0;
+                self.moves(a, |_, _| n += 1);
+                if n == 2 {
+                    self.flags[a] |= CORRIDOR;
+                }
+            }
+        }
+        self
+    }
+
     /// The (column, row) holding `p`, if it lies on the map.
     pub fn cell_of(&self, p: Point2) -> Option<(usize, usize)> {
         let fx = (p.x - self.origin.x) / self.resolution;
@@ -249,7 +311,8 @@ impl GridSpace {
     /// do not count as obstacles. `f64::INFINITY` everywhere when there is no obstacle.
     pub fn squared_distance_transform(&self) -> Vec<f64> {
         let (w, h) = (self.width, self.height);
-        let mut d: Vec<f64> = self.passable.iter().map(|&p| if p { f64::INFINITY } else { 0.0 }).collect();
+        let mut d: Vec<f64> =
+            self.flags.iter().map(|&f| if f & PASSABLE != 0 { f64::INFINITY } else { 0.0 }).collect();
         let n = w.max(h);
         let mut f = vec![0.0; n];
         let mut out = vec![0.0; n];
@@ -374,44 +437,17 @@ impl Space for GridSpace {
     #[inline]
     fn neighbours(&self, a: AreaId, out: &mut Vec<Step>) {
         out.clear();
-        let w = self.width;
-        let (i, j) = self.cell(a);
-        let p = &self.passable;
-        let res = self.resolution;
-        let diag = res * SQRT_2;
-        let left = i > 0 && p[a - 1];
-        let right = i + 1 < w && p[a + 1];
-        let down = j > 0 && p[a - w];
-        let up = j + 1 < self.height && p[a + w];
-        let mut push = |to: AreaId, length: f64| out.push(Step { to, length, cost: 0.0 });
-        if left {
-            push(a - 1, res);
-        }
-        if right {
-            push(a + 1, res);
-        }
-        if down {
-            push(a - w, res);
-        }
-        if up {
-            push(a + w, res);
-        }
-        if left && down && p[a - w - 1] {
-            push(a - w - 1, diag);
-        }
-        if right && down && p[a - w + 1] {
-            push(a - w + 1, diag);
-        }
-        if left && up && p[a + w - 1] {
-            push(a + w - 1, diag);
-        }
-        if right && up && p[a + w + 1] {
-            push(a + w + 1, diag);
-        }
+        self.moves(a, |to, length| out.push(Step { to, length, cost: 0.0 }));
     }
 
     fn locate(&self, p: Point2) -> Option<AreaId> {
         self.cell_of(p).map(|(i, j)| self.id(i, j))
+    }
+
+    /// Moves are symmetric on a grid, so a cell is a corridor when it has two of them.
+    #[inline]
+    fn is_corridor(&self, a: AreaId) -> bool {
+        self.flags[a] & CORRIDOR != 0
     }
 
     /// Amanatides–Woo traversal of every cell the segment touches; blocked by any
@@ -437,7 +473,7 @@ impl Space for GridSpace {
         const END: f64 = 1.0 - 1e-9;
         let max_steps = 2 * (self.width + self.height) + 4;
         for _ in 0..max_steps {
-            if !self.passable[self.id(i, j)] {
+            if !self.passable(self.id(i, j)) {
                 return false;
             }
             if t_max_x.min(t_max_y) >= END {
@@ -451,7 +487,7 @@ impl Space for GridSpace {
                 if ni >= self.width || nj >= self.height {
                     return false;
                 }
-                if !self.passable[self.id(ni, j)] || !self.passable[self.id(i, nj)] {
+                if !self.passable(self.id(ni, j)) || !self.passable(self.id(i, nj)) {
                     return false;
                 }
                 t_max_x += t_dx;

@@ -81,6 +81,13 @@ pub trait Space: Send + Sync {
         self.len() == 0
     }
 
+    /// True when `a` is a corridor area: it has exactly two neighbours, and the moves between
+    /// it and each of them go both ways. A* passes along corridors without queueing their
+    /// areas, which changes no result. Default: false (no area is treated as a corridor).
+    fn is_corridor(&self, _a: AreaId) -> bool {
+        false
+    }
+
     /// A lower bound on the length of any path from `a` to `b`, used by A*. It must be
     /// *consistent*: for every step `a → c` of length `l`, `heuristic(a, b) ≤ l + heuristic(c, b)`
     /// (which also makes it admissible). The planner closes each area once, so an admissible but
