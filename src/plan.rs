@@ -14,19 +14,12 @@
 //! [`AStar`] keeps its scratch arrays between queries and resets them with a generation
 //! counter, so a query touches only the areas it visits.
 //!
-//! Two things make it faster without changing the cost it finds:
-//!
-//! - **Corridors** ([`Space::is_corridor`]: areas with exactly two moves, such as a maze's
-//!   passages or a doorway) are walked, not queued. Reaching a corridor area with a better g,
-//!   the search follows the corridor in place while g keeps improving, and queues only the area
-//!   where it ends (a junction, or the goal). A corridor area can only pass g on to its other
-//!   end, so this is A* on the graph with corridors contracted to edges, whose optimal paths are
-//!   the same. A property test holds the costs to those of plain A* on maze-like grids.
-//! - **Ties** between equal f go to the larger g (the queue orders by f − 10⁻¹²·g). This
-//!   follows one of many equally short paths instead of widening over all of them. Distinct path
-//!   lengths on a grid, a + b√2 cells, differ by far more than 10⁻¹²·g, so the order of
-//!   different f values is kept. With gains the cost found is within a factor 1 + 10⁻¹² of the
-//!   optimum.
+//! **Corridors** ([`Space::is_corridor`]: areas with exactly two moves, such as a maze's
+//! passages or a doorway) are walked, not queued. Reaching a corridor area with a better g, the
+//! search follows the corridor in place while g keeps improving, and queues only the area where
+//! it ends (a junction, or the goal). A corridor area can only pass g on to its other end, so
+//! this is A* on the graph with corridors contracted to edges, whose optimal paths are the same.
+//! A property test holds the costs to those of plain A* on maze-like grids.
 
 use crate::space::{AreaId, Space, Step};
 
@@ -173,11 +166,6 @@ impl RadixHeap {
 
 const NONE: u32 = u32::MAX;
 
-/// Ties between equal f go to the larger g: A* orders by f − TIE·g (see the module docs). On a
-/// grid, distinct path lengths a + b√2 (in cells) differ by far more than TIE·g, so the order of
-/// different f values is kept and float noise no longer decides among equal ones.
-const TIE: f64 = 1e-12;
-
 /// Per-area search state, kept together so a visit touches one cache line.
 #[derive(Debug, Clone, Copy)]
 struct Node {
@@ -278,7 +266,7 @@ impl AStar {
                 }
                 *nd = Node { g: nb, parent: area, stamp: open };
                 if b == goal || !space.is_corridor(b) {
-                    self.heap.push(nb * (1.0 - TIE) + space.heuristic(b, goal), b as u32);
+                    self.heap.push(nb + space.heuristic(b, goal), b as u32);
                     continue;
                 }
                 // Along a corridor: follow it to its end instead of queueing every area of it.
@@ -290,7 +278,7 @@ impl AStar {
                     let (Some(next), None) = (others.next(), others.next()) else {
                         // Entered other than by one of its two moves (from a start inside a
                         // wall): queue it as any other area.
-                        self.heap.push(gc * (1.0 - TIE) + space.heuristic(cur, goal), cur as u32);
+                        self.heap.push(gc + space.heuristic(cur, goal), cur as u32);
                         break;
                     };
                     let c = next.to;
@@ -306,7 +294,7 @@ impl AStar {
                     expanded += 1;
                     (prev, cur, gc) = (cur, c, g2);
                     if cur == goal || !space.is_corridor(cur) {
-                        self.heap.push(gc * (1.0 - TIE) + space.heuristic(cur, goal), cur as u32);
+                        self.heap.push(gc + space.heuristic(cur, goal), cur as u32);
                         break;
                     }
                 }
