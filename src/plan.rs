@@ -256,15 +256,10 @@ impl AStar {
             space.neighbours(a, &mut steps);
             for s in &steps {
                 let b = s.to;
-                if req.blocked.is_some_and(|bl| bl[b]) {
-                    continue;
-                }
                 let nb = g + step_cost(s.length, s.cost, b);
-                let nd = &mut self.nodes[b];
-                if nd.stamp == open + 1 || (nd.stamp == open && nb >= nd.g) {
+                if !relax(&mut self.nodes, open, req.blocked, a, b, nb) {
                     continue;
                 }
-                *nd = Node { g: nb, parent: area, stamp: open };
                 if b == goal || !space.is_corridor(b) {
                     self.heap.push(nb + space.heuristic(b, goal), b as u32);
                     continue;
@@ -282,15 +277,10 @@ impl AStar {
                         break;
                     };
                     let c = next.to;
-                    if req.blocked.is_some_and(|bl| bl[c]) {
-                        break;
-                    }
                     let g2 = gc + step_cost(next.length, next.cost, c);
-                    let nd = &mut self.nodes[c];
-                    if nd.stamp == open + 1 || (nd.stamp == open && g2 >= nd.g) {
-                        break; // the far side is reached as cheaply already
+                    if !relax(&mut self.nodes, open, req.blocked, cur, c, g2) {
+                        break; // blocked, or its far side is reached as cheaply already
                     }
-                    *nd = Node { g: g2, parent: cur as u32, stamp: open };
                     expanded += 1;
                     (prev, cur, gc) = (cur, c, g2);
                     if cur == goal || !space.is_corridor(cur) {
@@ -362,22 +352,27 @@ impl AStar {
             }
             space.neighbours(a, &mut steps);
             for s in &steps {
-                let b = s.to;
-                let nd = &mut self.nodes[b];
-                if blocked.is_some_and(|bl| bl[b]) || nd.stamp == open + 1 {
-                    continue;
-                }
                 let nb = g + s.length;
-                if nd.stamp == open && nb >= nd.g {
-                    continue;
+                if relax(&mut self.nodes, open, blocked, a, s.to, nb) {
+                    self.heap.push(nb, s.to as u32);
                 }
-                *nd = Node { g: nb, parent: area, stamp: open };
-                self.heap.push(nb, b as u32);
             }
         }
         self.steps = steps;
         Ok((dist, hit))
     }
+}
+
+/// Offers `to` the cost `g` through `from`: records it and returns true when `to` is neither
+/// blocked nor closed and `g` beats what it has this query.
+#[inline]
+fn relax(nodes: &mut [Node], open: u32, blocked: Option<&[bool]>, from: AreaId, to: AreaId, g: f64) -> bool {
+    let nd = &mut nodes[to];
+    if blocked.is_some_and(|bl| bl[to]) || nd.stamp == open + 1 || (nd.stamp == open && g >= nd.g) {
+        return false;
+    }
+    *nd = Node { g, parent: from as u32, stamp: open };
+    true
 }
 
 fn check(req: &PlanRequest, n: usize) -> Result<(), PlanError> {
