@@ -204,54 +204,40 @@ fn draw_into<DB: DrawingBackend>(
     let tick = 0.05 * wm.max(hm).min(20.0);
     let arrow =
         |p: Pose2, len: f64| vec![(p.x, p.y), (p.x + len * p.heading.cos(), p.y + len * p.heading.sin())];
-    if let Some(state) = overlay.state {
-        for e in state.entities() {
-            let col = match e.kind {
-                EntityKind::Person => RGBColor(220, 30, 30),
-                EntityKind::Robot => RGBColor(30, 30, 220),
-                EntityKind::Object => RGBColor(120, 80, 40),
-            };
-            chart
-                .draw_series(std::iter::once(Circle::new((e.pose.x, e.pose.y), 7, col.filled())))
-                .map_err(|e| err(&e))?;
-            chart
-                .draw_series(std::iter::once(PathElement::new(arrow(e.pose, tick), col.stroke_width(3))))
-                .map_err(|e| err(&e))?;
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    e.id.clone(),
-                    (e.pose.x + 0.3 * tick, e.pose.y + 0.3 * tick),
-                    ("sans-serif", 14),
-                )))
-                .map_err(|e| err(&e))?;
-        }
+    // People, robots, objects, then the robot and the goal: a marker, a heading tick, a label.
+    // (pose, colour, label, cross instead of a disc, disc radius, label offset in ticks)
+    let mut marks: Vec<(Pose2, RGBColor, String, bool, i32, f64)> = Vec::new();
+    for e in overlay.state.map(|s| s.entities()).unwrap_or_default() {
+        let col = match e.kind {
+            EntityKind::Person => RGBColor(220, 30, 30),
+            EntityKind::Robot => RGBColor(30, 30, 220),
+            EntityKind::Object => RGBColor(120, 80, 40),
+        };
+        marks.push((e.pose, col, e.id.clone(), false, 7, 0.3));
     }
     if let Some(r) = overlay.robot {
-        let blue = RGBColor(20, 90, 255);
-        chart.draw_series(std::iter::once(Circle::new((r.x, r.y), 8, blue.filled()))).map_err(|e| err(&e))?;
-        chart
-            .draw_series(std::iter::once(PathElement::new(arrow(r, tick), blue.stroke_width(3))))
-            .map_err(|e| err(&e))?;
-        chart
-            .draw_series(std::iter::once(Text::new(
-                "robot",
-                (r.x + 0.3 * tick, r.y - 0.6 * tick),
-                ("sans-serif", 14),
-            )))
-            .map_err(|e| err(&e))?;
+        marks.push((r, RGBColor(20, 90, 255), "robot".into(), false, 8, -0.6));
     }
     if let Some(g) = overlay.goal {
-        let green = RGBColor(0, 200, 70);
+        marks.push((g, RGBColor(0, 200, 70), "goal".into(), true, 9, 0.3));
+    }
+    for (p, col, label, cross, size, dy) in marks {
+        if cross {
+            chart
+                .draw_series(std::iter::once(Cross::new((p.x, p.y), size, col.stroke_width(4))))
+                .map_err(|e| err(&e))?;
+        } else {
+            chart
+                .draw_series(std::iter::once(Circle::new((p.x, p.y), size, col.filled())))
+                .map_err(|e| err(&e))?;
+        }
         chart
-            .draw_series(std::iter::once(Cross::new((g.x, g.y), 9, green.stroke_width(4))))
-            .map_err(|e| err(&e))?;
-        chart
-            .draw_series(std::iter::once(PathElement::new(arrow(g, tick), green.stroke_width(3))))
+            .draw_series(std::iter::once(PathElement::new(arrow(p, tick), col.stroke_width(3))))
             .map_err(|e| err(&e))?;
         chart
             .draw_series(std::iter::once(Text::new(
-                "goal",
-                (g.x + 0.3 * tick, g.y + 0.3 * tick),
+                label,
+                (p.x + 0.3 * tick, p.y + dy * tick),
                 ("sans-serif", 14),
             )))
             .map_err(|e| err(&e))?;
