@@ -9,6 +9,7 @@
 //! distance transform ([`Space::obstacle_distance`]); graphs and rooms take their areas' static
 //! costs. The result is max(static cost, inflation cost).
 
+use crate::error::ParamError;
 use crate::map::AreaMap;
 use crate::space::{INSCRIBED, LETHAL, Space};
 use serde::{Deserialize, Serialize};
@@ -25,47 +26,23 @@ pub struct Inflation {
     pub cost_scaling_factor: f64,
 }
 
-/// A bad inflation parameter.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("inflation parameter {what} must be {expected}, got {value}")]
-pub struct InflationError {
-    /// Which parameter.
-    pub what: &'static str,
-    /// Its range.
-    pub expected: &'static str,
-    /// The value given.
-    pub value: f64,
-}
-
 impl Inflation {
     /// Checked parameters.
     pub fn new(
         inscribed_radius: f64,
         inflation_radius: f64,
         cost_scaling_factor: f64,
-    ) -> Result<Self, InflationError> {
+    ) -> Result<Self, ParamError> {
         let ok = |v: f64| v.is_finite() && v >= 0.0;
-        if !ok(inscribed_radius) {
-            return Err(InflationError {
-                what: "inscribed_radius",
-                expected: "finite and ≥ 0",
-                value: inscribed_radius,
-            });
-        }
-        if !(ok(inflation_radius) && inflation_radius >= inscribed_radius) {
-            return Err(InflationError {
-                what: "inflation_radius",
-                expected: "finite and ≥ inscribed_radius",
-                value: inflation_radius,
-            });
-        }
-        if !ok(cost_scaling_factor) {
-            return Err(InflationError {
-                what: "cost_scaling_factor",
-                expected: "finite and ≥ 0",
-                value: cost_scaling_factor,
-            });
-        }
+        let check = |what, ok, expected, value| ParamError::check("inflation", what, ok, expected, value);
+        check("inscribed_radius", ok(inscribed_radius), "finite and ≥ 0", inscribed_radius)?;
+        check(
+            "inflation_radius",
+            ok(inflation_radius) && inflation_radius >= inscribed_radius,
+            "finite and ≥ inscribed_radius",
+            inflation_radius,
+        )?;
+        check("cost_scaling_factor", ok(cost_scaling_factor), "finite and ≥ 0", cost_scaling_factor)?;
         Ok(Self { inscribed_radius, inflation_radius, cost_scaling_factor })
     }
 

@@ -2,13 +2,11 @@
 
 use crate::affordance::AffordanceError;
 use crate::compose::ComposeError;
-use crate::costmap::InflationError;
 use crate::formats::FormatError;
 use crate::gain::GainError;
 use crate::learn::LearnError;
 use crate::movingai::MovingAiError;
 use crate::plan::PlanError;
-use crate::select::SelectParamError;
 use crate::space::SpaceError;
 use crate::state::StateError;
 
@@ -30,12 +28,9 @@ pub enum Error {
     /// The gain map.
     #[error(transparent)]
     Gain(#[from] GainError),
-    /// Inflation parameters.
+    /// A numeric parameter of inflation, selection or the simulator.
     #[error(transparent)]
-    Inflation(#[from] InflationError),
-    /// Selection parameters.
-    #[error(transparent)]
-    Select(#[from] SelectParamError),
+    Param(#[from] ParamError),
     /// The planner.
     #[error(transparent)]
     Plan(#[from] PlanError),
@@ -51,4 +46,32 @@ pub enum Error {
     /// Any other parameter out of range.
     #[error("{0}")]
     Parameter(String),
+}
+
+/// A numeric parameter out of its range: which group (`of`: "inflation", "selection",
+/// "simulation"), which parameter, its range and the value given.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{of} parameter {what} must be {expected}, got {value}")]
+pub struct ParamError {
+    /// The group of parameters.
+    pub of: &'static str,
+    /// Which parameter.
+    pub what: &'static str,
+    /// Its range.
+    pub expected: &'static str,
+    /// The value given.
+    pub value: f64,
+}
+
+impl ParamError {
+    /// `Ok` when `ok`, else the error for `what` of group `of`.
+    pub fn check(
+        of: &'static str,
+        what: &'static str,
+        ok: bool,
+        expected: &'static str,
+        value: f64,
+    ) -> Result<(), Self> {
+        if ok { Ok(()) } else { Err(Self { of, what, expected, value }) }
+    }
 }

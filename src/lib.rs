@@ -68,7 +68,7 @@ pub mod space;
 pub mod state;
 pub mod world;
 
-pub use error::Error;
+pub use error::{Error, ParamError};
 
 /// The names most programs need.
 pub mod prelude {

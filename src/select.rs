@@ -7,6 +7,7 @@
 //! total extent), or a weighted mix of the three. The goal pose faces the target when there is
 //! one.
 
+use crate::error::ParamError;
 use crate::geom::{Point2, Pose2};
 use crate::plan::AStar;
 use crate::space::{AreaId, Space, Step};
@@ -50,39 +51,18 @@ impl Default for SelectParams {
     }
 }
 
-/// A bad selection parameter.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("selection parameter {what} must be {expected}, got {value}")]
-pub struct SelectParamError {
-    /// Which parameter.
-    pub what: &'static str,
-    /// Its range.
-    pub expected: &'static str,
-    /// The value.
-    pub value: f64,
-}
-
 impl SelectParams {
     /// Checks the threshold and the weights.
-    pub fn validate(&self) -> Result<(), SelectParamError> {
-        if !(0.0..=1.0).contains(&self.threshold) {
-            return Err(SelectParamError {
-                what: "threshold",
-                expected: "in [0, 1]",
-                value: self.threshold as f64,
-            });
-        }
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let check = |what, ok, expected, value| ParamError::check("selection", what, ok, expected, value);
+        check("threshold", (0.0..=1.0).contains(&self.threshold), "in [0, 1]", self.threshold as f64)?;
         if let Criterion::Weighted { score, nearness, region } = self.criterion {
             for (what, v) in
                 [("weighted.score", score), ("weighted.nearness", nearness), ("weighted.region", region)]
             {
-                if !(v.is_finite() && v >= 0.0) {
-                    return Err(SelectParamError { what, expected: "finite and ≥ 0", value: v });
-                }
+                check(what, v.is_finite() && v >= 0.0, "finite and ≥ 0", v)?;
             }
-            if score + nearness + region <= 0.0 {
-                return Err(SelectParamError { what: "weighted", expected: "weights not all 0", value: 0.0 });
-            }
+            check("weighted", score + nearness + region > 0.0, "weights not all 0", 0.0)?;
         }
         Ok(())
     }

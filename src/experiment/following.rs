@@ -220,7 +220,7 @@ impl FollowingSetup {
         if self.methods.is_empty() {
             return Err(Error::Parameter("the experiment needs at least one method".into()));
         }
-        self.sim.validate().map_err(|e| Error::Parameter(e.to_string()))?;
+        self.sim.validate()?;
         let kept = self.sim.steps as f64 - (self.warmup / self.sim.dt).ceil();
         let test = kept * (1.0 - self.train_fraction);
         if kept * self.train_fraction < self.k_max as f64 * 10.0 || test < 1.0 {
@@ -296,8 +296,7 @@ pub fn record_demonstrations(
         .into_par_iter()
         .map(|i| {
             let cfg = SimConfig { seed: sub_seed(setup.seed, &[0, i as u64]), ..setup.sim.clone() };
-            let rows = simulate(&world.grid, world.target, world.follower, &cfg)
-                .map_err(|e| Error::Parameter(e.to_string()))?;
+            let rows = simulate(&world.grid, world.target, world.follower, &cfg)?;
             Ok(rows.into_iter().filter(|r| r.t >= setup.warmup).collect())
         })
         .collect()

@@ -21,6 +21,7 @@ pub use floor::Floor;
 pub use target::Wanderer;
 pub use unicycle::Unicycle;
 
+use crate::error::ParamError;
 use crate::geom::Pose2;
 use crate::space::GridSpace;
 use rand::SeedableRng;
@@ -71,24 +72,10 @@ impl Default for SimConfig {
     }
 }
 
-/// A bad simulation parameter.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("simulation parameter {what} must be {expected}, got {value}")]
-pub struct SimError {
-    /// Which parameter.
-    pub what: &'static str,
-    /// Its range.
-    pub expected: &'static str,
-    /// The value.
-    pub value: f64,
-}
-
 impl SimConfig {
     /// Checks the parameters.
-    pub fn validate(&self) -> Result<(), SimError> {
-        let check = |what, ok: bool, expected, value: f64| {
-            if ok { Ok(()) } else { Err(SimError { what, expected, value }) }
-        };
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let check = |what, ok, expected, value| ParamError::check("simulation", what, ok, expected, value);
         check("dt", self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0, "in (0, 1] seconds", self.dt)?;
         check("steps", self.steps > 0, "at least 1", self.steps as f64)?;
         check("d_min", self.d_min.is_finite() && self.d_min > 0.0, "finite and > 0", self.d_min)?;
@@ -133,7 +120,7 @@ pub fn simulate(
     target: Pose2,
     follower: Pose2,
     cfg: &SimConfig,
-) -> Result<Vec<DemoRow>, SimError> {
+) -> Result<Vec<DemoRow>, ParamError> {
     cfg.validate()?;
     let floor = Floor::new(grid.clone(), cfg.radius);
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);

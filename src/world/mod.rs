@@ -280,7 +280,7 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
         let needle = match &e {
             Error::Gain(_) => "lambda",
             Error::Compose(_) => "phi",
-            Error::Select(_) => "select",
+            Error::Param(p) if p.of == "selection" => "select",
             _ => "layers",
         };
         at(needle, e.to_string())
