@@ -49,8 +49,9 @@ pub struct GridSpace {
     unknown: UnknownPolicy,
     labels: Vec<u16>,
     label_names: Vec<String>,
-    /// 1 / width, so that a cell id splits into (column, row) without an integer division.
-    inv_width: f64,
+    /// ⌈2⁶⁴ / width⌉, so that a cell id splits into (column, row) by one multiplication
+    /// instead of a division; 0 where that is not exact (see [`div_magic`]).
+    div_magic: u64,
     /// Static cost of traversable cells in [0, 1) (map_server `scale` and `raw` maps).
     cell_cost: Option<Vec<f32>>,
 }
@@ -108,7 +109,7 @@ impl GridSpace {
             unknown,
             labels: vec![0; expected],
             label_names: Vec::new(),
-            inv_width: 1.0 / width as f64,
+            div_magic: div_magic(width, expected),
             cell_cost: None,
         }
         .with_corridors())
@@ -203,16 +204,14 @@ impl GridSpace {
     /// (column, row) of a cell id.
     #[inline]
     pub fn cell(&self, a: AreaId) -> (usize, usize) {
-        // The float quotient is within one of the true one; correct it. Integer division by a
-        // run-time width costs tens of cycles, and A* splits ids several times an expansion.
-        let w = self.width;
-        let mut j = (a as f64 * self.inv_width) as usize;
-        if j * w > a {
-            j -= 1;
-        } else if (j + 1) * w <= a {
-            j += 1;
-        }
-        (a - j * w, j)
+        // Integer division by a run-time width costs tens of cycles, and A* splits ids several
+        // times an expansion.
+        let j = if self.div_magic != 0 {
+            ((self.div_magic as u128 * a as u128) >> 64) as usize
+        } else {
+            a / self.width
+        };
+        (a - j * self.width, j)
     }
     /// Whether the robot's centre may stand in the cell (ignores inflation).
     pub fn passable(&self, a: AreaId) -> bool {
@@ -341,11 +340,21 @@ impl GridSpace {
     fn octile(&self, a: AreaId, b: AreaId) -> f64 {
         let (ax, ay) = self.cell(a);
         let (bx, by) = self.cell(b);
-        let dx = ax.abs_diff(bx) as f64;
-        let dy = ay.abs_diff(by) as f64;
+        // Differences of in-memory indices are below 2⁶³: a signed conversion is exact and
+        // one instruction, where an unsigned one is several.
+        let dx = ax.abs_diff(bx) as i64 as f64;
+        let dy = ay.abs_diff(by) as i64 as f64;
         let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
         ((hi - lo) + SQRT_2 * lo) * self.resolution
     }
+}
+
+/// ⌈2⁶⁴ / d⌉ when ids below `n` divide by `d` exactly through it: for 32-bit n and d > 1,
+/// ⌊n·⌈2⁶⁴/d⌉ / 2⁶⁴⌋ = ⌊n / d⌋ (Lemire, Kaser & Kurz, "Faster remainder by direct
+/// computation", 2019). 0 otherwise (d = 1, or more than 2³² cells), meaning "divide".
+fn div_magic(d: usize, n: usize) -> u64 {
+    let (d, n) = (d as u64, n as u64);
+    if d > 1 && n <= 1 << 32 && d < 1 << 32 { u64::MAX / d + 1 } else { 0 }
 }
 
 fn traversable(c: Occupancy, policy: UnknownPolicy) -> bool {
@@ -593,6 +602,23 @@ mod tests {
                 assert_eq!(g.cell(a), (a % w, a / w), "width {w}, id {a}");
             }
         }
+    }
+
+    #[test]
+    #[cfg(target_pointer_width = "64")]
+    fn division_by_multiplication_is_exact_on_32_bits() {
+        let top = (1usize << 32) - 1;
+        for d in [2usize, 3, 7, 641, 6700417, 65535, 65536, 65537, (1 << 31) + 1, top] {
+            let m = div_magic(d, 1 << 32);
+            assert_ne!(m, 0);
+            let mut ids = vec![0, 1, d - 1, d, d + 1, top, top - 1, top - top % d, top - top % d - 1];
+            ids.extend((1..2000).map(|k| (k * 2_654_435_761usize) % (top + 1)));
+            for n in ids {
+                assert_eq!(((m as u128 * n as u128) >> 64) as usize, n / d, "{n} / {d}");
+            }
+        }
+        assert_eq!(div_magic(1, 10), 0, "width 1 divides");
+        assert_eq!(div_magic(3, (1 << 32) + 1), 0, "more than 2^32 cells divide");
     }
 
     #[test]
