@@ -108,20 +108,21 @@ pub enum PlanError {
 /// out last-in first-out, which expands the deepest of tied nodes first.
 #[derive(Debug, Clone)]
 struct RadixHeap {
-    buckets: Vec<Vec<(u64, u32)>>,
+    /// A fixed array, so that the bucket index (at most 64 by construction) needs no check.
+    buckets: Box<[Vec<(u64, u32)>; 65]>,
     last: u64,
     len: usize,
 }
 
 impl Default for RadixHeap {
     fn default() -> Self {
-        Self { buckets: vec![Vec::new(); 65], last: 0, len: 0 }
+        Self { buckets: Box::new(std::array::from_fn(|_| Vec::new())), last: 0, len: 0 }
     }
 }
 
 impl RadixHeap {
     fn clear(&mut self) {
-        for b in &mut self.buckets {
+        for b in self.buckets.iter_mut() {
             b.clear();
         }
         self.last = 0;
