@@ -194,7 +194,7 @@ pub struct Solved {
     pub optimal: f64,
     /// Areas expanded.
     pub expanded: usize,
-    /// Search time, microseconds.
+    /// Search time, microseconds (the fastest of the repeats, see [`run_repeated`]).
     pub micros: f64,
 }
 
@@ -209,10 +209,14 @@ pub struct Report {
     pub tolerance: f64,
     /// Largest |length − optimal|.
     pub max_abs_error: f64,
-    /// Wall time of the whole run, ms.
+    /// Wall time of the whole run, ms (every repeat, on every thread).
     pub total_ms: f64,
+    /// Times each problem was solved; its time is the fastest of them.
+    pub repeats: usize,
     /// Median search time per problem, µs.
     pub median_us: f64,
+    /// Sum of the problems' search times, ms: the single-thread time of one pass.
+    pub search_ms: f64,
     /// Total areas expanded.
     pub expanded: u64,
     /// The first problems that did not match (at most 10).
@@ -221,19 +225,32 @@ pub struct Report {
 
 /// Solves every problem with the shortest-path A* and compares with the stored optima.
 pub fn run(map: &GridSpace, problems: &[Problem], tolerance: f64) -> Report {
+    run_repeated(map, problems, tolerance, 1)
+}
+
+/// As [`run`], solving each problem `repeats` times in a row (at least once) and keeping the
+/// fastest time: on a shared machine the minimum is the least disturbed figure, the one to
+/// compare against a baseline timed the same way.
+pub fn run_repeated(map: &GridSpace, problems: &[Problem], tolerance: f64, repeats: usize) -> Report {
+    let repeats = repeats.max(1);
     let t0 = Instant::now();
     let solved: Vec<Solved> = problems
         .par_iter()
         .map_init(AStar::new, |astar, p| {
-            let t = Instant::now();
             let req = PlanRequest::shortest(cell(map, p.start), cell(map, p.goal));
-            let found = astar.plan(map, &req).ok().flatten();
+            let mut micros = f64::INFINITY;
+            let mut found = None;
+            for _ in 0..repeats {
+                let t = Instant::now();
+                found = astar.plan(map, &req).ok().flatten();
+                micros = micros.min(t.elapsed().as_secs_f64() * 1e6);
+            }
             Solved {
                 line: p.line,
                 length: found.as_ref().map_or(f64::NAN, |f| f.length),
                 optimal: p.optimal,
                 expanded: found.as_ref().map_or(0, |f| f.expanded),
-                micros: t.elapsed().as_secs_f64() * 1e6,
+                micros,
             }
         })
         .collect();
@@ -251,7 +268,9 @@ pub fn run(map: &GridSpace, problems: &[Problem], tolerance: f64) -> Report {
             .map(|s| if s.length.is_nan() { f64::INFINITY } else { err(s) })
             .fold(0.0, f64::max),
         total_ms,
+        repeats,
         median_us: times.get(times.len() / 2).copied().unwrap_or(0.0),
+        search_ms: times.iter().sum::<f64>() / 1e3,
         expanded: solved.iter().map(|s| s.expanded as u64).sum(),
         mismatches: solved.into_iter().filter(|s| !ok(s)).take(10).collect(),
     }
@@ -276,6 +295,21 @@ mod tests {
         let p = parse_scenarios(scen, Path::new("t.scen"), &g).unwrap();
         let r = run(&g, &p, 1e-4);
         assert_eq!((r.problems, r.matched), (1, 1), "{r:?}");
+        assert_eq!(r.repeats, 1);
+    }
+
+    #[test]
+    fn repeats_keep_the_answers_and_the_fastest_time() {
+        let g = parse_map(MAP, Path::new("t.map")).unwrap();
+        let scen = "version 1\n0\tt.map\t4\t3\t0\t1\t3\t1\t5\n0\tt.map\t4\t3\t0\t0\t3\t2\t5\n";
+        let p = parse_scenarios(scen, Path::new("t.scen"), &g).unwrap();
+        let once = run(&g, &p, 1e-4);
+        let thrice = run_repeated(&g, &p, 1e-4, 3);
+        assert_eq!((thrice.problems, thrice.matched, thrice.repeats), (2, 2, 3), "{thrice:?}");
+        assert_eq!((thrice.expanded, thrice.max_abs_error), (once.expanded, once.max_abs_error));
+        assert!(thrice.search_ms > 0.0 && thrice.search_ms * 1e3 >= thrice.median_us);
+        assert!(thrice.search_ms <= thrice.total_ms, "{thrice:?}");
+        assert_eq!(run_repeated(&g, &p, 1e-4, 0).repeats, 1, "at least once");
     }
 
     #[test]

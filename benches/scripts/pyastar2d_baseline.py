@@ -4,7 +4,10 @@
 tests never need Python.
 
     pip install pyastar2d numpy
-    python3 benches/scripts/pyastar2d_baseline.py [../shared/data/movingai]
+    python3 benches/scripts/pyastar2d_baseline.py [../shared/data/movingai] [--repeat N]
+
+With --repeat N each problem is solved N times in a row and its fastest time kept, as
+`stam movingai --repeat N` does (on a shared machine the minimum is the least disturbed figure).
 
 pyastar2d scores a diagonal move like an orthogonal one (weight of the cell entered) and cuts
 corners, so its paths are not MovingAI-optimal: the script reports how many of its path lengths,
@@ -54,22 +57,34 @@ def octile_length(path):
 
 
 def main():
-    data = Path(sys.argv[1] if len(sys.argv) > 1 else "../shared/data/movingai")
-    print(f"pyastar2d {getattr(pyastar2d, '__version__', '?')}, numpy {np.__version__}")
-    print(f"{'map':<16} {'total ms':>9} {'median us':>10} {'optimal':>8}")
+    args = sys.argv[1:]
+    repeat = 1
+    if "--repeat" in args:
+        k = args.index("--repeat")
+        repeat = int(args[k + 1])
+        if repeat < 1:
+            sys.exit("--repeat must be at least 1")
+        del args[k : k + 2]
+    data = Path(args[0] if args else "../shared/data/movingai")
+    print(f"pyastar2d {getattr(pyastar2d, '__version__', '?')}, numpy {np.__version__}, repeat {repeat}")
+    print(f"{'map':<16} {'total ms':>9} {'median us':>10} {'summed ms':>10} {'optimal':>8}")
     for name in MAPS:
         grid = read_map(data / f"{name}.map")
         problems = read_scen(data / f"{name}.map.scen")
         times, matched = [], 0
         t_all = time.perf_counter()
         for sx, sy, gx, gy, opt in problems:
-            t = time.perf_counter()
-            path = pyastar2d.astar_path(grid, (sy, sx), (gy, gx), allow_diagonal=True)
-            times.append(time.perf_counter() - t)
+            best = math.inf
+            for _ in range(repeat):
+                t = time.perf_counter()
+                path = pyastar2d.astar_path(grid, (sy, sx), (gy, gx), allow_diagonal=True)
+                best = min(best, time.perf_counter() - t)
+            times.append(best)
             if path is not None and abs(octile_length(path) - opt) <= 1e-4:
                 matched += 1
         total = (time.perf_counter() - t_all) * 1e3
-        print(f"{name:<16} {total:9.1f} {statistics.median(times) * 1e6:10.1f} {matched:5d}/{len(problems)}")
+        median = statistics.median(times) * 1e6
+        print(f"{name:<16} {total:9.1f} {median:10.1f} {sum(times) * 1e3:10.1f} {matched:5d}/{len(problems)}")
 
 
 if __name__ == "__main__":

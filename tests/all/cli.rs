@@ -94,5 +94,14 @@ fn movingai_errors_name_the_line() {
     let out = stam(&["movingai", &map, &map]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("m.map:6:"));
+    let map = write(&dir, "ok.map", "type octile\nheight 1\nwidth 3\nmap\n...\n");
+    let scen = write(&dir, "ok.scen", "version 1\n0\tok.map\t3\t1\t0\t0\t2\t0\t2\n");
+    let out = stam(&["movingai", &map, &scen, "--repeat", "0"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--repeat must be at least 1"));
+    let out = stam(&["movingai", &map, &scen, "--repeat", "3", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!((report["matched"].as_u64(), report["repeats"].as_u64()), (Some(1), Some(3)));
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -30,6 +30,10 @@ enum Command {
         /// Largest accepted |length − optimal|.
         #[arg(long, default_value_t = 1e-4)]
         tolerance: f64,
+        /// Solve each problem N times in a row and report its fastest time (for timing on a
+        /// busy machine).
+        #[arg(long, value_name = "N", default_value_t = 1)]
+        repeat: usize,
         /// Print the report as JSON.
         #[arg(long)]
         json: bool,
@@ -228,13 +232,16 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
-        Command::Movingai { map, scen, tolerance, json } => {
+        Command::Movingai { map, scen, tolerance, repeat, json } => {
             if !(tolerance.is_finite() && tolerance >= 0.0) {
                 return Err(bad(format!("--tolerance must be a finite number ≥ 0, got {tolerance}")));
             }
+            if repeat == 0 {
+                return Err(bad("--repeat must be at least 1"));
+            }
             let grid = stam::movingai::read_map(&map).map_err(bad)?;
             let problems = stam::movingai::read_scenarios(&scen, &grid).map_err(bad)?;
-            let report = stam::movingai::run(&grid, &problems, tolerance);
+            let report = stam::movingai::run_repeated(&grid, &problems, tolerance, repeat);
             if json {
                 say!("{}", serde_json::to_string_pretty(&report)?)?;
             } else {
@@ -248,6 +255,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     report.median_us,
                     report.expanded
                 )?;
+                if report.repeats > 1 {
+                    say!(
+                        "timing     fastest of {} repeats per problem; {:.1} ms summed",
+                        report.repeats,
+                        report.search_ms
+                    )?;
+                }
                 for m in &report.mismatches {
                     say!("  line {}: found {} expected {}", m.line, m.length, m.optimal)?;
                 }
