@@ -4,7 +4,7 @@
 tests never need Python.
 
     pip install pyastar2d numpy
-    python3 benches/scripts/pyastar2d_baseline.py [../shared/data/movingai] [--repeat N]
+    python3 benches/scripts/pyastar2d_baseline.py [../shared/data/movingai] [--repeat N] [--maps A,B]
 
 With --repeat N each problem is solved N times in a row and its fastest time kept, as
 `stam movingai --repeat N` does (on a shared machine the minimum is the least disturbed figure).
@@ -65,10 +65,15 @@ def main():
         if repeat < 1:
             sys.exit("--repeat must be at least 1")
         del args[k : k + 2]
+    maps = MAPS
+    if "--maps" in args:
+        k = args.index("--maps")
+        maps = args[k + 1].split(",")
+        del args[k : k + 2]
     data = Path(args[0] if args else "../shared/data/movingai")
     print(f"pyastar2d {getattr(pyastar2d, '__version__', '?')}, numpy {np.__version__}, repeat {repeat}")
     print(f"{'map':<16} {'total ms':>9} {'median us':>10} {'summed ms':>10} {'optimal':>8}")
-    for name in MAPS:
+    for name in maps:
         grid = read_map(data / f"{name}.map")
         problems = read_scen(data / f"{name}.map.scen")
         times, matched = [], 0
