@@ -307,8 +307,9 @@ mod tests {
         let thrice = run_repeated(&g, &p, 1e-4, 3);
         assert_eq!((thrice.problems, thrice.matched, thrice.repeats), (2, 2, 3), "{thrice:?}");
         assert_eq!((thrice.expanded, thrice.max_abs_error), (once.expanded, once.max_abs_error));
-        assert!(thrice.search_ms > 0.0 && thrice.search_ms * 1e3 >= thrice.median_us);
-        assert!(thrice.search_ms <= thrice.total_ms, "{thrice:?}");
+        // The sum of two problems' times lies between the larger of them and twice it.
+        assert!(thrice.search_ms * 1e3 >= thrice.median_us && thrice.median_us > 0.0, "{thrice:?}");
+        assert!(thrice.search_ms * 1e3 <= 2.0 * thrice.median_us, "{thrice:?}");
         assert_eq!(run_repeated(&g, &p, 1e-4, 0).repeats, 1, "at least once");
     }
 
