@@ -80,6 +80,17 @@ impl Phi {
         Ok(())
     }
 
+    /// Whether a known 0 from input `i` makes φ 0 whatever the other inputs are (a product, a
+    /// minimum, a geometric mean in which the input has weight): then areas outside that
+    /// input's zero-outside support need no other input.
+    pub fn absorbs_zero(&self, i: usize) -> bool {
+        match self {
+            Phi::Product | Phi::Min => true,
+            Phi::WeightedGeometricMean(w) => w.get(i).is_some_and(|&w| w > 0.0),
+            Phi::WeightedSum(_) | Phi::Max => false,
+        }
+    }
+
     /// φ of one area's inputs; `unknown` where none is known.
     pub fn combine(&self, values: &[f32], unknown: f32) -> f32 {
         let known = || values.iter().copied().enumerate().filter(|(_, v)| !v.is_nan());
@@ -136,12 +147,16 @@ impl Phi {
         let mut out = vec![0.0f32; n];
         match self {
             // The common cases without NaN run as straight loops.
+            // In f64, as `combine`, so that both give the same bits.
             Phi::Product if maps.iter().all(|m| m.iter().all(|v| !v.is_nan())) => {
-                out.copy_from_slice(first);
+                let mut acc: Vec<f64> = first.iter().map(|&v| v as f64).collect();
                 for m in &maps[1..] {
-                    for (o, &v) in out.iter_mut().zip(m.iter()) {
-                        *o *= v;
+                    for (o, &v) in acc.iter_mut().zip(m.iter()) {
+                        *o *= v as f64;
                     }
+                }
+                for (o, a) in out.iter_mut().zip(acc) {
+                    *o = (a as f32).clamp(0.0, 1.0);
                 }
             }
             _ => {

@@ -28,6 +28,18 @@ pub fn check_lambda(lambda: f64) -> Result<f64, GainError> {
     if (0.0..=1.0).contains(&lambda) { Ok(lambda) } else { Err(GainError::BadLambda(lambda)) }
 }
 
+/// m of one area, for a λ already checked: 0 where the cost is lethal, NaN likelihood counted
+/// as 0.
+#[inline]
+pub fn gain_at(cost: f32, likelihood: f32, lambda: f32) -> f32 {
+    if is_lethal(cost) {
+        0.0
+    } else {
+        let l = if likelihood.is_nan() { 0.0 } else { likelihood };
+        (lambda * (1.0 - cost) + (1.0 - lambda) * l).clamp(0.0, 1.0)
+    }
+}
+
 /// m = λ(1 − cost) + (1 − λ)·likelihood, area by area; 0 on lethal areas; NaN likelihood
 /// counts as 0.
 pub fn gain_map(cost: &[f32], likelihood: &[f32], lambda: f64) -> Result<AreaMap, GainError> {
@@ -35,19 +47,7 @@ pub fn gain_map(cost: &[f32], likelihood: &[f32], lambda: f64) -> Result<AreaMap
     if cost.len() != likelihood.len() {
         return Err(GainError::LengthMismatch { cost: cost.len(), likelihood: likelihood.len() });
     }
-    Ok(AreaMap::from_vec(
-        cost.iter()
-            .zip(likelihood)
-            .map(|(&c, &l)| {
-                if is_lethal(c) {
-                    0.0
-                } else {
-                    let l = if l.is_nan() { 0.0 } else { l };
-                    (lambda * (1.0 - c) + (1.0 - lambda) * l).clamp(0.0, 1.0)
-                }
-            })
-            .collect(),
-    ))
+    Ok(AreaMap::from_vec(cost.iter().zip(likelihood).map(|(&c, &l)| gain_at(c, l, lambda)).collect()))
 }
 
 #[cfg(test)]

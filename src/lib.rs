@@ -55,6 +55,7 @@ pub mod gain;
 pub mod geom;
 pub mod learn;
 pub mod library;
+pub mod live;
 pub mod map;
 pub mod movingai;
 pub mod pipeline;
@@ -66,6 +67,7 @@ pub mod select;
 pub mod sim;
 pub mod space;
 pub mod state;
+pub mod timeline;
 pub mod world;
 
 pub use error::{Error, ParamError};

@@ -315,29 +315,45 @@ impl AStar {
         start: AreaId,
         blocked: Option<&[bool]>,
     ) -> Result<Vec<f64>, PlanError> {
-        self.distances_until(space, start, blocked, |_| false).map(|(d, _)| d)
+        self.begin(space, start, blocked)?;
+        let mut dist = vec![f64::INFINITY; space.len()];
+        while let Some((a, g)) = self.settle(space, blocked, |_| 0.0) {
+            dist[a] = g;
+        }
+        Ok(dist)
     }
 
-    /// Dijkstra from `start` over unblocked areas that stops once it has settled an area for
-    /// which `stop` is true: that area (the nearest such by path length) and the distances of
-    /// the areas settled until then (`f64::INFINITY` for the rest). Without such an area it
-    /// settles everything reachable, as [`AStar::distances`].
-    pub fn distances_until<S: Space + ?Sized>(
+    /// Starts a resumable search from `start` over metric step lengths: [`AStar::settle`] then
+    /// settles one area at a time. Nothing of size `space.len()` is allocated or cleared, so a
+    /// search that stops early costs only what it visited.
+    pub fn begin<S: Space + ?Sized>(
         &mut self,
         space: &S,
         start: AreaId,
         blocked: Option<&[bool]>,
-        mut stop: impl FnMut(AreaId) -> bool,
-    ) -> Result<(Vec<f64>, Option<AreaId>), PlanError> {
+    ) -> Result<(), PlanError> {
         let n = space.len();
         check(&PlanRequest { blocked, ..PlanRequest::shortest(start, start) }, n)?;
         self.reset(n)?;
-        let open = self.open_gen();
-        let mut dist = vec![f64::INFINITY; n];
-        self.nodes[start] = Node { g: 0.0, parent: NONE, stamp: open };
+        self.nodes[start] = Node { g: 0.0, parent: NONE, stamp: self.open_gen() };
         self.heap.push(0.0, start as u32);
+        Ok(())
+    }
+
+    /// Settles the next area of the search [`AStar::begin`] started: of the areas reached
+    /// through unblocked ones, the one of least g + h, with its path length g. `h` must be a
+    /// consistent lower bound on the distance to whatever the caller looks for (0 gives
+    /// Dijkstra), the same over one search; then areas where h = 0 are settled in order of
+    /// their true path length. `None` once everything reachable is settled.
+    pub fn settle<S: Space + ?Sized>(
+        &mut self,
+        space: &S,
+        blocked: Option<&[bool]>,
+        h: impl Fn(AreaId) -> f64,
+    ) -> Option<(AreaId, f64)> {
+        let open = self.open_gen();
         let mut steps = std::mem::take(&mut self.steps);
-        let mut hit = None;
+        let mut found = None;
         while let Some(area) = self.heap.pop() {
             let a = area as usize;
             let node = &mut self.nodes[a];
@@ -346,21 +362,24 @@ impl AStar {
             }
             node.stamp = open + 1;
             let g = node.g;
-            dist[a] = g;
-            if stop(a) {
-                hit = Some(a);
-                break;
-            }
             space.neighbours(a, &mut steps);
             for s in &steps {
                 let nb = g + s.length;
                 if relax(&mut self.nodes, open, blocked, a, s.to, nb) {
-                    self.heap.push(nb, s.to as u32);
+                    self.heap.push(nb + h(s.to), s.to as u32);
                 }
             }
+            found = Some((a, g));
+            break;
         }
         self.steps = steps;
-        Ok((dist, hit))
+        found
+    }
+
+    /// The path length to `a` when the current search has settled it.
+    pub fn settled(&self, a: AreaId) -> Option<f64> {
+        let node = self.nodes.get(a)?;
+        (node.stamp == self.open_gen() + 1).then_some(node.g)
     }
 }
 
@@ -399,7 +418,7 @@ fn check(req: &PlanRequest, n: usize) -> Result<(), PlanError> {
 }
 
 /// Sum of the step lengths along consecutive areas.
-fn path_length<S: Space + ?Sized>(space: &S, areas: &[AreaId], steps: &mut Vec<Step>) -> f64 {
+pub(crate) fn path_length<S: Space + ?Sized>(space: &S, areas: &[AreaId], steps: &mut Vec<Step>) -> f64 {
     areas
         .windows(2)
         .map(|w| {

@@ -138,149 +138,324 @@ pub struct SelectInput<'a> {
     pub target: Option<Point2>,
 }
 
-/// Chooses β ∈ B′.
+/// Chooses β ∈ B′, scanning every area for candidates. See [`Selector::select`].
 pub fn select(space: &dyn Space, input: &SelectInput, params: &SelectParams) -> Result<Goal, NoGoal> {
-    params.validate().map_err(|e| NoGoal::Invalid(e.to_string()))?;
-    let n = space.len();
-    if input.likelihood.len() != n || input.gain.len() != n || input.blocked.len() != n {
-        return Err(NoGoal::Invalid(format!("selection maps must have {n} values")));
-    }
-    let p = input.robot.position();
-    let start = space.locate(p).ok_or(NoGoal::RobotOutside { x: p.x, y: p.y })?;
-    let above: Vec<AreaId> = (0..n).filter(|&a| input.likelihood[a] >= params.threshold).collect();
-    if above.is_empty() {
-        let best = input.likelihood.iter().copied().filter(|v| !v.is_nan()).fold(0.0, f32::max);
-        return Err(NoGoal::BelowThreshold { threshold: params.threshold, best });
-    }
-    let unblocked: Vec<AreaId> = above.iter().copied().filter(|&a| !input.blocked[a]).collect();
-    if unblocked.is_empty() {
-        return Err(NoGoal::AllBlocked { candidates: above.len() });
-    }
-    // Reachability is a flood fill; path lengths come from a Dijkstra that stops at the first
-    // area that settles the choice, except for the weighted mix, which needs them all.
-    let mut reach = vec![UNSEEN; n];
-    flood(space, start, &mut reach, 0, |b| !input.blocked[b]);
-    let admissible: Vec<AreaId> = unblocked.iter().copied().filter(|&a| reach[a] == 0).collect();
-    if admissible.is_empty() {
-        return Err(NoGoal::Unreachable { candidates: unblocked.len() });
-    }
-    let regions = regions(space, &admissible);
-    let region_extent = |a: AreaId| regions.extent[regions.of[a] as usize];
-    let gain = |a: AreaId| input.gain[a] as f64;
-    let mut planner = AStar::new();
-    let mut nearest_of = |wanted: &dyn Fn(AreaId) -> bool| {
-        planner
-            .distances_until(space, start, Some(input.blocked), wanted)
-            .map_err(|e| NoGoal::Invalid(e.to_string()))
-    };
-    let (area, dist) = match params.criterion {
-        Criterion::TopScore | Criterion::BiggestRegion => {
-            // The best gain (in the biggest region, for that criterion); ties go to the nearest.
-            let biggest = regions.biggest();
-            let eligible =
-                |a: AreaId| params.criterion == Criterion::TopScore || regions.of[a] as usize == biggest;
-            let best = admissible.iter().filter(|&&a| eligible(a)).map(|&a| gain(a)).fold(f64::MIN, f64::max);
-            let (dist, hit) = nearest_of(&|a| {
-                reach[a] == 0
-                    && !input.blocked[a]
-                    && input.likelihood[a] >= params.threshold
-                    && eligible(a)
-                    && gain(a) == best
-            })?;
-            (hit.unwrap_or(admissible[0]), dist)
-        }
-        Criterion::Nearest => {
-            let (dist, hit) = nearest_of(&|a| !input.blocked[a] && input.likelihood[a] >= params.threshold)?;
-            (hit.unwrap_or(admissible[0]), dist)
-        }
-        Criterion::Weighted { score, nearness, region } => {
-            let (dist, _) = nearest_of(&|_| false)?;
-            let gmax = admissible.iter().map(|&a| gain(a)).fold(0.0, f64::max).max(1e-12);
-            let dmax = admissible.iter().map(|&a| dist[a]).fold(0.0, f64::max).max(1e-12);
-            let emax = regions.extent.iter().copied().fold(0.0, f64::max).max(1e-12);
-            let key = |a: AreaId| {
-                score * gain(a) / gmax + nearness * (1.0 - dist[a] / dmax) + region * region_extent(a) / emax
-            };
-            let area = admissible
-                .iter()
-                .copied()
-                .max_by(|&a, &b| key(a).total_cmp(&key(b)).then_with(|| dist[b].total_cmp(&dist[a])))
-                .unwrap_or(admissible[0]);
-            (area, dist)
-        }
-    };
-    let c = space.centre(area);
-    let heading = match input.target {
-        Some(t) if t.dist(c) > 1e-9 => (t.y - c.y).atan2(t.x - c.x),
-        _ => input.robot.heading,
-    };
-    Ok(Goal {
-        area,
-        pose: Pose2::new(c.x, c.y, heading),
-        gain: input.gain[area],
-        likelihood: input.likelihood[area],
-        path_distance: dist[area],
-        region_extent: region_extent(area),
-        admissible: admissible.len(),
-    })
+    Selector::new().select(space, input, params, None)
 }
 
-/// Connected components of a subset of areas (through the space's neighbours).
-struct Regions {
-    /// Region index of each area (u32::MAX outside the subset).
-    of: Vec<u32>,
+/// Goal selection with scratch space kept between calls, so that a selection costs what it
+/// visits, not the size of the map.
+///
+/// Reachability and path lengths come from one search from the robot's area. On a grid it is
+/// an A* towards the disc that holds every candidate (the heuristic is the distance to that
+/// disc), so it settles candidates in order of path length without flooding the map; elsewhere
+/// it is a Dijkstra. On a grid, whose moves all go both ways, a region of candidates is
+/// reachable as soon as one of its areas is, so the search stops once it has touched every
+/// region and settled the areas the criterion needs; on other spaces it settles all it can
+/// reach. Ties (equal gain and equal path length) go to the lowest area id, so the choice does
+/// not depend on the order of the search.
+#[derive(Debug, Default, Clone)]
+pub struct Selector {
+    planner: AStar,
+    /// Region label per area, valid where `stamp` is the current generation.
+    label: Vec<u32>,
+    stamp: Vec<u32>,
+    generation: u32,
+    stack: Vec<AreaId>,
+    steps: Vec<Step>,
+}
+
+/// The candidates of one selection: their regions and what the search has settled.
+struct Pool {
+    /// Unblocked areas above the threshold, ascending.
+    unblocked: Vec<AreaId>,
     /// Total extent per region.
     extent: Vec<f64>,
+    /// Regions the robot reaches.
+    reached: Vec<bool>,
+    /// Candidates settled so far, in order of path length.
+    settled: Vec<(AreaId, f64)>,
+    /// The search has settled everything it can reach.
+    exhausted: bool,
 }
 
-impl Regions {
-    fn biggest(&self) -> usize {
-        (0..self.extent.len()).max_by(|&a, &b| self.extent[a].total_cmp(&self.extent[b])).unwrap_or(0)
+impl Selector {
+    /// A selector with empty scratch space.
+    pub fn new() -> Self {
+        Self::default()
     }
-}
 
-const OUT: u32 = u32::MAX;
-const UNSEEN: u32 = u32::MAX - 1;
+    fn reset(&mut self, n: usize) {
+        if self.stamp.len() != n || self.generation == u32::MAX {
+            self.stamp = vec![0; n];
+            self.label = vec![0; n];
+            self.generation = 0;
+        }
+        self.generation += 1;
+    }
 
-/// Gives `label` to `seed` and to every area reachable from it through areas that are still
-/// [`UNSEEN`] in `of` and for which `inside` holds; returns their total extent.
-fn flood(
-    space: &dyn Space,
-    seed: AreaId,
-    of: &mut [u32],
-    label: u32,
-    inside: impl Fn(AreaId) -> bool,
-) -> f64 {
-    let mut stack = vec![seed];
-    let mut steps: Vec<Step> = Vec::new();
-    let mut total = 0.0;
-    of[seed] = label;
-    while let Some(a) = stack.pop() {
-        total += space.extent(a);
-        space.neighbours(a, &mut steps);
-        for s in &steps {
-            if of[s.to] == UNSEEN && inside(s.to) {
-                of[s.to] = label;
-                stack.push(s.to);
+    #[inline]
+    fn is_candidate(&self, a: AreaId) -> bool {
+        self.stamp[a] == self.generation
+    }
+
+    #[inline]
+    fn region(&self, a: AreaId) -> usize {
+        self.label[a] as usize
+    }
+
+    /// Chooses β ∈ B′. `candidates`, when given, hold every area that may reach the
+    /// threshold (all others are below it); `None` scans all areas.
+    pub fn select(
+        &mut self,
+        space: &dyn Space,
+        input: &SelectInput,
+        params: &SelectParams,
+        candidates: Option<&[AreaId]>,
+    ) -> Result<Goal, NoGoal> {
+        params.validate().map_err(|e| NoGoal::Invalid(e.to_string()))?;
+        let n = space.len();
+        if input.likelihood.len() != n || input.gain.len() != n || input.blocked.len() != n {
+            return Err(NoGoal::Invalid(format!("selection maps must have {n} values")));
+        }
+        let p = input.robot.position();
+        let start = space.locate(p).ok_or(NoGoal::RobotOutside { x: p.x, y: p.y })?;
+        let threshold = params.threshold;
+        let scanned: Vec<AreaId>;
+        let pool_of: &[AreaId] = match candidates {
+            Some(c) => c,
+            None => {
+                scanned = (0..n).collect();
+                &scanned
+            }
+        };
+        let mut above: Vec<AreaId> =
+            pool_of.iter().copied().filter(|&a| a < n && input.likelihood[a] >= threshold).collect();
+        above.sort_unstable();
+        above.dedup();
+        if above.is_empty() {
+            let best = pool_of
+                .iter()
+                .filter(|&&a| a < n)
+                .map(|&a| input.likelihood[a])
+                .filter(|v| !v.is_nan())
+                .fold(0.0, f32::max);
+            return Err(NoGoal::BelowThreshold { threshold, best });
+        }
+        let mut unblocked: Vec<AreaId> = above.iter().copied().filter(|&a| !input.blocked[a]).collect();
+        if unblocked.is_empty() {
+            return Err(NoGoal::AllBlocked { candidates: above.len() });
+        }
+        if let Some(grid) = space.as_grid() {
+            // No move enters an untraversable cell: it can only be the start. Leaving such
+            // cells out keeps every region's moves two-way.
+            unblocked.retain(|&a| a == start || grid.passable(a));
+        }
+        // Regions of the candidates, labelled in order of their lowest area.
+        self.reset(n);
+        for &a in &unblocked {
+            self.stamp[a] = self.generation;
+            self.label[a] = UNSEEN;
+        }
+        let mut extent = Vec::new();
+        for &seed in &unblocked {
+            if self.label[seed] == UNSEEN {
+                let r = extent.len() as u32;
+                extent.push(self.flood(space, seed, r));
+            }
+        }
+        let h = disc_heuristic(space, &unblocked);
+        let blocked = Some(input.blocked);
+        self.planner.begin(space, start, blocked).map_err(|e| NoGoal::Invalid(e.to_string()))?;
+        let regions = extent.len();
+        let mut pool =
+            Pool { unblocked, extent, reached: vec![false; regions], settled: Vec::new(), exhausted: false };
+        // Phase 1: which regions the robot reaches.
+        let symmetric = space.as_grid().is_some();
+        let mut left = regions;
+        while !(symmetric && left == 0) && self.next(space, blocked, &h, &mut pool) {
+            let r = self.region(pool.settled[pool.settled.len() - 1].0);
+            if !pool.reached[r] {
+                pool.reached[r] = true;
+                left -= 1;
+            }
+        }
+        let admissible = pool.unblocked.iter().filter(|&&a| pool.reached[self.region(a)]).count();
+        let unreachable = NoGoal::Unreachable { candidates: pool.unblocked.len() };
+        if admissible == 0 {
+            return Err(unreachable);
+        }
+        let gain = |a: AreaId| input.gain[a] as f64;
+        // Phase 2: settle on until the criterion's choice is certain.
+        let (area, dist) = match params.criterion {
+            Criterion::TopScore | Criterion::BiggestRegion => {
+                let top = params.criterion == Criterion::TopScore;
+                let biggest = (0..regions)
+                    .filter(|&r| pool.reached[r])
+                    .max_by(|&a, &b| pool.extent[a].total_cmp(&pool.extent[b]))
+                    .unwrap_or(0);
+                let eligible = |sel: &Selector, pool: &Pool, a: AreaId| {
+                    let r = sel.region(a);
+                    pool.reached[r] && (top || r == biggest)
+                };
+                let best = pool
+                    .unblocked
+                    .iter()
+                    .filter(|&&a| eligible(self, &pool, a))
+                    .map(|&a| gain(a))
+                    .fold(f64::MIN, f64::max);
+                let wanted =
+                    |sel: &Selector, pool: &Pool, a: AreaId| eligible(sel, pool, a) && gain(a) == best;
+                self.nearest(space, blocked, &h, &mut pool, &wanted).ok_or(unreachable)?
+            }
+            Criterion::Nearest => {
+                self.nearest(space, blocked, &h, &mut pool, &|_, _, _| true).ok_or(unreachable)?
+            }
+            Criterion::Weighted { score, nearness, region } => {
+                while pool.settled.len() < admissible && self.next(space, blocked, &h, &mut pool) {}
+                let mut by_area = pool.settled.clone();
+                by_area.sort_unstable_by_key(|&(a, _)| a);
+                let d = |a: AreaId| {
+                    by_area.binary_search_by_key(&a, |&(b, _)| b).map_or(f64::INFINITY, |k| by_area[k].1)
+                };
+                let gmax = by_area.iter().map(|&(a, _)| gain(a)).fold(0.0, f64::max).max(1e-12);
+                let dmax = by_area.iter().map(|&(_, g)| g).fold(0.0, f64::max).max(1e-12);
+                let emax = pool.extent.iter().copied().fold(0.0, f64::max).max(1e-12);
+                let key = |a: AreaId| {
+                    score * gain(a) / gmax
+                        + nearness * (1.0 - d(a) / dmax)
+                        + region * pool.extent[self.region(a)] / emax
+                };
+                // The highest key; ties to the nearer, then to the lower id.
+                let area = by_area
+                    .iter()
+                    .map(|&(a, _)| a)
+                    .max_by(|&a, &b| {
+                        key(a).total_cmp(&key(b)).then_with(|| d(b).total_cmp(&d(a))).then_with(|| b.cmp(&a))
+                    })
+                    .ok_or(unreachable)?;
+                (area, d(area))
+            }
+        };
+        let c = space.centre(area);
+        let heading = match input.target {
+            Some(t) if t.dist(c) > 1e-9 => (t.y - c.y).atan2(t.x - c.x),
+            _ => input.robot.heading,
+        };
+        Ok(Goal {
+            area,
+            pose: Pose2::new(c.x, c.y, heading),
+            gain: input.gain[area],
+            likelihood: input.likelihood[area],
+            path_distance: dist,
+            region_extent: pool.extent[self.region(area)],
+            admissible,
+        })
+    }
+
+    /// Settles areas until the next candidate; false once the search is exhausted.
+    fn next(
+        &mut self,
+        space: &dyn Space,
+        blocked: Option<&[bool]>,
+        h: &dyn Fn(AreaId) -> f64,
+        pool: &mut Pool,
+    ) -> bool {
+        while !pool.exhausted {
+            match self.planner.settle(space, blocked, h) {
+                None => pool.exhausted = true,
+                Some((a, g)) if self.is_candidate(a) => {
+                    pool.settled.push((a, g));
+                    return true;
+                }
+                Some(_) => {}
+            }
+        }
+        false
+    }
+
+    /// The nearest settled candidate that `wanted` accepts, and its path length; of several at
+    /// the same length, the lowest id. Candidates settle in order of path length, so the ties
+    /// are the ones settled right after it.
+    fn nearest(
+        &mut self,
+        space: &dyn Space,
+        blocked: Option<&[bool]>,
+        h: &dyn Fn(AreaId) -> f64,
+        pool: &mut Pool,
+        wanted: &dyn Fn(&Selector, &Pool, AreaId) -> bool,
+    ) -> Option<(AreaId, f64)> {
+        let mut k = 0;
+        loop {
+            while k < pool.settled.len() && !wanted(self, pool, pool.settled[k].0) {
+                k += 1;
+            }
+            if k < pool.settled.len() || !self.next(space, blocked, h, pool) {
+                break;
+            }
+        }
+        let (mut best, d) = *pool.settled.get(k)?;
+        let mut j = k + 1;
+        loop {
+            while j < pool.settled.len() {
+                let (a, g) = pool.settled[j];
+                if g > d {
+                    return Some((best, d));
+                }
+                if a < best && wanted(self, pool, a) {
+                    best = a;
+                }
+                j += 1;
+            }
+            if !self.next(space, blocked, h, pool) {
+                return Some((best, d));
             }
         }
     }
-    total
+
+    /// Labels `seed`'s region of candidates (areas stamped this generation and still
+    /// [`UNSEEN`]) with `label`; returns its total extent.
+    fn flood(&mut self, space: &dyn Space, seed: AreaId, label: u32) -> f64 {
+        let mut stack = std::mem::take(&mut self.stack);
+        let mut steps = std::mem::take(&mut self.steps);
+        stack.clear();
+        stack.push(seed);
+        self.label[seed] = label;
+        let mut total = 0.0;
+        while let Some(a) = stack.pop() {
+            total += space.extent(a);
+            space.neighbours(a, &mut steps);
+            for s in &steps {
+                if self.is_candidate(s.to) && self.label[s.to] == UNSEEN {
+                    self.label[s.to] = label;
+                    stack.push(s.to);
+                }
+            }
+        }
+        self.stack = stack;
+        self.steps = steps;
+        total
+    }
 }
 
-fn regions(space: &dyn Space, members: &[AreaId]) -> Regions {
-    let mut of = vec![OUT; space.len()];
-    for &a in members {
-        of[a] = UNSEEN;
+const UNSEEN: u32 = u32::MAX - 1;
+
+/// On a grid, the distance from an area's centre to the disc around the candidates' bounding
+/// box: a consistent lower bound on the path length to any candidate, since every grid step is
+/// as long as the segment between its centres. Elsewhere 0 (Dijkstra).
+fn disc_heuristic<'a>(space: &'a dyn Space, candidates: &[AreaId]) -> impl Fn(AreaId) -> f64 + 'a {
+    let grid = space.as_grid().is_some();
+    let mut lo = Point2::new(f64::INFINITY, f64::INFINITY);
+    let mut hi = Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for &a in candidates {
+        let c = space.centre(a);
+        lo = Point2::new(lo.x.min(c.x), lo.y.min(c.y));
+        hi = Point2::new(hi.x.max(c.x), hi.y.max(c.y));
     }
-    let mut extent = Vec::new();
-    for &seed in members {
-        if of[seed] == UNSEEN {
-            let r = extent.len() as u32;
-            extent.push(flood(space, seed, &mut of, r, |_| true));
-        }
-    }
-    Regions { of, extent }
+    let centre = Point2::new(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
+    // A hair beyond the half-diagonal, so that rounding never leaves a candidate outside.
+    let radius = 0.5 * lo.dist(hi) * (1.0 + 1e-9) + 1e-9;
+    move |a| if grid { (space.centre(a).dist(centre) - radius).max(0.0) } else { 0.0 }
 }
 
 #[cfg(test)]
@@ -378,6 +553,33 @@ mod tests {
         assert!(matches!(select(&g, &i, &bad), Err(NoGoal::Invalid(_))));
     }
 
+    /// Connected components of `members` by brute force: (region of each area, extents).
+    fn regions(g: &GridSpace, members: &[AreaId]) -> (Vec<usize>, Vec<f64>) {
+        let mut of = vec![usize::MAX; g.len()];
+        let mut extent = Vec::new();
+        let mut steps = Vec::new();
+        for &seed in members {
+            if of[seed] != usize::MAX {
+                continue;
+            }
+            let r = extent.len();
+            extent.push(0.0);
+            let mut stack = vec![seed];
+            of[seed] = r;
+            while let Some(a) = stack.pop() {
+                extent[r] += g.extent(a);
+                g.neighbours(a, &mut steps);
+                for s in &steps {
+                    if of[s.to] == usize::MAX && members.contains(&s.to) {
+                        of[s.to] = r;
+                        stack.push(s.to);
+                    }
+                }
+            }
+        }
+        (of, extent)
+    }
+
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
         /// The early-stopping selection agrees with choosing over a full Dijkstra: the same best
@@ -412,9 +614,9 @@ mod tests {
                 proptest::prop_assert!((goal.path_distance - dist[goal.area]).abs() < 1e-9);
                 let pool: Vec<AreaId> = match criterion {
                     Criterion::BiggestRegion => {
-                        let r = regions(&g, &admissible);
-                        let b = r.biggest();
-                        admissible.iter().copied().filter(|&a| r.of[a] as usize == b).collect()
+                        let (of, extent) = regions(&g, &admissible);
+                        let b = (0..extent.len()).max_by(|&x, &y| extent[x].total_cmp(&extent[y])).unwrap();
+                        admissible.iter().copied().filter(|&a| of[a] == b).collect()
                     }
                     _ => admissible.clone(),
                 };
@@ -426,6 +628,10 @@ mod tests {
                 let want_dist = tied.iter().map(|&a| dist[a]).fold(f64::INFINITY, f64::min);
                 proptest::prop_assert!(tied.contains(&goal.area), "{criterion:?}: {} not among the best", goal.area);
                 proptest::prop_assert!((goal.path_distance - want_dist).abs() < 1e-9, "{criterion:?}");
+                let lowest = tied.iter().copied().filter(|&a| dist[a] == want_dist).min();
+                proptest::prop_assert_eq!(Some(goal.area), lowest, "{:?}: ties go to the lowest id", criterion);
+                let all: usize = admissible.len();
+                proptest::prop_assert_eq!(goal.admissible, all);
             }
         }
     }

@@ -67,6 +67,9 @@ impl Evaluator for Eval<'_> {
         let off = angle_diff(rel, self.s.centre).abs();
         soft_interval(off, 0.0, self.s.half_width, self.s.soft) as f32
     }
+    fn inputs(&self) -> Option<Vec<f64>> {
+        Some(vec![self.target.x, self.target.y, self.heading])
+    }
 }
 
 impl Affordance for BearingSector {

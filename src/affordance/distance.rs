@@ -44,6 +44,9 @@ impl Evaluator for Eval<'_> {
         let b = self.band;
         soft_interval(at.dist(self.target), b.min, b.max, b.soft) as f32
     }
+    fn inputs(&self) -> Option<Vec<f64>> {
+        Some(vec![self.target.x, self.target.y])
+    }
     fn support(&self) -> Option<Support> {
         Some(Support { centre: self.target, radius: self.band.max + self.band.soft, outside: 0.0 })
     }

@@ -111,11 +111,15 @@ impl Learned {
 
 struct Eval {
     values: Vec<f32>,
+    target: crate::geom::Pose2,
 }
 
 impl Evaluator for Eval {
     fn value(&self, a: AreaId, _at: Point2) -> f32 {
         self.values.get(a).copied().unwrap_or(0.0)
+    }
+    fn inputs(&self) -> Option<Vec<f64>> {
+        Some(vec![self.target.x, self.target.y, self.target.heading])
     }
     fn fill(&self, _space: &dyn Space, out: &mut [f32]) -> bool {
         if out.len() != self.values.len() {
@@ -157,7 +161,7 @@ impl Affordance for Learned {
         let d = densities(&density, ctx.space)?;
         let max = d.iter().copied().fold(0.0, f64::max);
         let inv = if max > 0.0 { 1.0 / max } else { 0.0 };
-        Ok(Box::new(Eval { values: d.iter().map(|v| (v * inv).clamp(0.0, 1.0) as f32).collect() }))
+        Ok(Box::new(Eval { values: d.iter().map(|v| (v * inv).clamp(0.0, 1.0) as f32).collect(), target }))
     }
 }
 

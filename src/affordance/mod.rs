@@ -81,6 +81,13 @@ pub trait Evaluator: Send + Sync {
     fn support(&self) -> Option<Support> {
         None
     }
+    /// The numbers of s_E(t) and τ this evaluation read (poses, speeds), so that a caller
+    /// holding the previous map can tell whether it still holds: evaluators of one affordance
+    /// over one space with equal inputs score every area alike. `None`, the default: unknown,
+    /// so always evaluated again.
+    fn inputs(&self) -> Option<Vec<f64>> {
+        None
+    }
     /// A fast path that scores every area of `space` at once (e.g. row by row on a grid):
     /// returns `false`, the default, to be scored area by area with [`Evaluator::value`].
     fn fill(&self, _space: &dyn Space, _out: &mut [f32]) -> bool {
@@ -172,7 +179,7 @@ pub fn evaluate_into(
 
 /// Scores every area: the evaluator's own fast path; else the support's disc and the constant
 /// outside it; else all areas.
-fn fill(ev: &dyn Evaluator, space: &dyn Space, out: &mut [f32]) {
+pub(crate) fn fill(ev: &dyn Evaluator, space: &dyn Space, out: &mut [f32]) {
     if ev.fill(space, out) {
         return;
     }

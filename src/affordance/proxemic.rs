@@ -73,6 +73,9 @@ impl PersonalSpace {
 struct Person {
     frame: Pose2,
     front: f64,
+    /// Beyond this squared distance the Gaussian is below e⁻⁴⁰, which leaves 1 − g at 1 in
+    /// f32: the person can be skipped without changing a value.
+    negligible2: f64,
 }
 
 struct Eval<'a> {
@@ -85,6 +88,9 @@ impl Evaluator for Eval<'_> {
     fn value(&self, _a: AreaId, at: Point2) -> f32 {
         let mut g_max: f64 = 0.0;
         for p in &self.people {
+            if at.dist2(p.frame.position()) > p.negligible2 {
+                continue;
+            }
             let l = p.frame.to_local(at);
             let sx = if l.x >= 0.0 { p.front } else { self.s.sigma_back };
             let sy = self.s.sigma_side;
@@ -95,6 +101,9 @@ impl Evaluator for Eval<'_> {
     }
     fn support(&self) -> Option<Support> {
         self.support
+    }
+    fn inputs(&self) -> Option<Vec<f64>> {
+        Some(self.people.iter().flat_map(|p| [p.frame.x, p.frame.y, p.frame.heading, p.front]).collect())
     }
 }
 
@@ -108,9 +117,12 @@ impl Affordance for PersonalSpace {
             .filter(|e| Some(e.id.as_str()) != skip)
             .map(|e| {
                 let p = e.pose.position();
+                let front = self.sigma_front * (1.0 + self.speed_factor * e.speed());
+                let sigma = front.max(self.sigma_side).max(self.sigma_back);
                 Person {
                     frame: Pose2::new(p.x, p.y, e.motion_heading()),
-                    front: self.sigma_front * (1.0 + self.speed_factor * e.speed()),
+                    front,
+                    negligible2: 80.0 * sigma * sigma,
                 }
             })
             .collect();

@@ -57,6 +57,10 @@ impl Evaluator for Eval<'_> {
     fn value(&self, a: AreaId, _at: Point2) -> f32 {
         self.s.score(self.space.label(a))
     }
+    /// Labels are part of E, not of s_E(t): the map never changes.
+    fn inputs(&self) -> Option<Vec<f64>> {
+        Some(Vec::new())
+    }
 }
 
 impl Affordance for SemanticLabels {

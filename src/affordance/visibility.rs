@@ -2,7 +2,7 @@
 
 use super::{Affordance, AffordanceError, Context, Evaluator, Support, check};
 use crate::geom::Point2;
-use crate::space::{AreaId, Space};
+use crate::space::{AreaId, FieldOfView, Space};
 use serde::{Deserialize, Serialize};
 
 /// θ = (max_range, soft): 1 where the target is in line of sight (as the space answers it)
@@ -29,15 +29,28 @@ struct Eval<'a> {
     v: &'a Visibility,
     space: &'a dyn Space,
     target: Point2,
+    /// On a grid, every cell seen from the target, swept once ([`crate::space::GridSpace::field_of_view`]);
+    /// elsewhere a segment per area.
+    fov: Option<FieldOfView>,
 }
 
 impl Evaluator for Eval<'_> {
-    fn value(&self, _a: AreaId, at: Point2) -> f32 {
+    fn value(&self, a: AreaId, at: Point2) -> f32 {
         let d = at.dist(self.target);
-        if d > self.v.max_range || !self.space.line_of_sight(at, self.target) {
+        if d > self.v.max_range {
+            return 0.0;
+        }
+        let seen = match &self.fov {
+            Some(fov) => fov.visible(a),
+            None => self.space.line_of_sight(at, self.target),
+        };
+        if !seen {
             return 0.0;
         }
         super::soft_interval(d, 0.0, self.v.max_range - self.v.soft, self.v.soft) as f32
+    }
+    fn inputs(&self) -> Option<Vec<f64>> {
+        Some(vec![self.target.x, self.target.y])
     }
     fn support(&self) -> Option<Support> {
         Some(Support { centre: self.target, radius: self.v.max_range, outside: 0.0 })
@@ -47,7 +60,13 @@ impl Evaluator for Eval<'_> {
 impl Affordance for Visibility {
     fn prepare<'a>(&'a self, ctx: &Context<'a>) -> Result<Box<dyn Evaluator + 'a>, AffordanceError> {
         self.validate()?;
-        Ok(Box::new(Eval { v: self, space: ctx.space, target: ctx.target()?.pose.position() }))
+        let target = ctx.target()?.pose.position();
+        let fov = ctx.space.as_grid().map(|g| {
+            let mut fov = FieldOfView::new();
+            g.field_of_view(target, self.max_range, &mut fov);
+            fov
+        });
+        Ok(Box::new(Eval { v: self, space: ctx.space, target, fov }))
     }
 }
 

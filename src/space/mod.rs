@@ -13,11 +13,13 @@
 //! Conversions between them (a graph or rooms derived from a grid) are in `convert.rs`.
 
 mod convert;
+mod fov;
 mod grid;
 mod rooms;
 mod topo;
 
 pub use convert::{RoomOutline, rooms_from_grid, topo_from_grid};
+pub use fov::FieldOfView;
 pub use grid::{GridSpace, Occupancy, UnknownPolicy};
 pub use rooms::{Door, Room, RoomSpace};
 pub use topo::{Influence, Link, Place, TopoSpace};

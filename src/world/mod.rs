@@ -16,7 +16,8 @@ use crate::geom::Pose2;
 use crate::map::AreaMap;
 use crate::pipeline::{Config, Layer};
 use crate::space::{GridSpace, RoomSpace, Space, TopoSpace, rooms_from_grid, topo_from_grid};
-use crate::state::{Task, WorldState};
+use crate::state::{Entity, Task, WorldState};
+use crate::timeline::{Actor, TaskWindow, Timeline, TimelineError, Track};
 use schema::{SpaceSpec, WorldFile};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -56,10 +57,14 @@ pub struct World {
     pub robot: Pose2,
     /// The robot's inflation (inscribed radius from the URDF or the given radius).
     pub inflation: Inflation,
-    /// s_E(t).
+    /// s_E(t) at the world's `time`.
     pub state: WorldState,
-    /// The tasks τ(t).
+    /// Every task of the file, active or not at `time` (their windows are in `timeline`).
     pub tasks: Vec<Task>,
+    /// s_E(t) and τ(t) for every t: tracks and task windows.
+    pub timeline: Timeline,
+    /// The world's `time`, seconds.
+    pub time: f64,
     /// The STAM configuration.
     pub config: Config,
 }
@@ -100,7 +105,9 @@ pub fn load(path: &Path) -> Result<World, FormatError> {
 /// [`load`] from text; `path` names the file and anchors relative paths.
 pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
     let file = path.display().to_string();
-    let w: WorldFile = ron::from_str(text).map_err(|e| FormatError {
+    // `pose: (x: …)` for an optional pose, as well as `Some(…)`.
+    let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+    let w: WorldFile = options.from_str(text).map_err(|e| FormatError {
         file: file.clone(),
         line: e.position.line,
         column: e.position.col,
@@ -230,20 +237,68 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
         let cost = crate::costmap::costmap(built.space(), &inflation);
         spaces.push((name, built, cost));
     }
-    // The state and the tasks.
-    let state = WorldState::new(w.time, w.entities.clone(), w.tasks.clone()).map_err(|e| {
-        let needle = match &e {
-            crate::state::StateError::UnknownEntity { target, .. } => format!("\"{target}\""),
-            crate::state::StateError::NotFinite { id, .. } | crate::state::StateError::DuplicateId(id) => {
-                format!("\"{id}\"")
+    // The entities, their tracks and the tasks' windows.
+    let mut actors = Vec::new();
+    for e in &w.entities {
+        let here = |m: String| at(&format!("\"{}\"", e.id), format!("entity '{}': {m}", e.id));
+        let (pose, track) = match (&e.track, e.pose) {
+            (Some(t), _) => {
+                let track =
+                    Track::new(&e.id, t.keyframes.clone(), t.hold).map_err(|err| here(err.to_string()))?;
+                let (first, _) = track.span();
+                (track.at(first).map(|(p, _)| p).unwrap_or_default(), Some(track))
             }
+            (None, Some(p)) => (p, None),
+            (None, None) => return Err(here("needs a `pose` or a `track`".into())),
+        };
+        let mut entity = Entity::new(e.id.clone(), e.kind, pose).moving(e.velocity);
+        entity.tags = e.tags.clone();
+        if !entity.pose.is_finite() {
+            return Err(here("pose must be finite".into()));
+        }
+        if !entity.velocity.is_finite() {
+            return Err(here("velocity must be finite".into()));
+        }
+        actors.push(Actor { entity, track });
+    }
+    for f in &w.track_files {
+        let tracks = crate::timeline::read_tracks_csv(&dir.join(f))?;
+        for (id, track) in tracks {
+            if actors.iter().any(|a| a.entity.id == id) {
+                return Err(at(
+                    &format!("\"{f}\""),
+                    format!("track file '{f}': id '{id}' is already an entity"),
+                ));
+            }
+            let (first, _) = track.span();
+            let pose = track.at(first).map(|(p, _)| p).unwrap_or_default();
+            actors.push(Actor {
+                entity: Entity::new(id, crate::state::EntityKind::Person, pose),
+                track: Some(track),
+            });
+        }
+    }
+    if w.tasks.is_empty() {
+        return Err(at("tasks", "a world needs at least one task".into()));
+    }
+    let windows: Vec<TaskWindow> = w
+        .tasks
+        .iter()
+        .map(|t| TaskWindow { task: Task::new(t.kind, t.target.clone()), from: t.from, to: t.to })
+        .collect();
+    let timeline = Timeline::new(actors, windows).map_err(|e| {
+        let needle = match &e {
+            TimelineError::TargetAbsent { target, .. }
+            | TimelineError::BadWindow { target, .. }
+            | TimelineError::State(crate::state::StateError::UnknownEntity { target, .. }) => {
+                format!("target: \"{target}\"")
+            }
+            TimelineError::State(crate::state::StateError::DuplicateId(id)) => format!("\"{id}\""),
             _ => "entities".into(),
         };
         at(&needle, e.to_string())
     })?;
-    if w.tasks.is_empty() {
-        return Err(at("tasks", "a world needs at least one task".into()));
-    }
+    let state = timeline.at(w.time).map_err(|e| at("entities", e.to_string()))?;
     // The library and the layers.
     for (n, s) in &w.library {
         s.validate().map_err(|e| at(&format!("\"{n}\""), format!("signature '{n}': {e}")))?;
@@ -301,7 +356,9 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
         robot: r.pose,
         inflation,
         state,
-        tasks: w.tasks,
+        tasks: timeline.tasks().iter().map(|t| t.task.clone()).collect(),
+        timeline,
+        time: w.time,
         config,
     })
 }

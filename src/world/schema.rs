@@ -5,7 +5,8 @@ use crate::geom::{Point2, Pose2};
 use crate::library::Signature;
 use crate::select::SelectParams;
 use crate::space::{Door, Link, Place, Room, RoomOutline, UnknownPolicy};
-use crate::state::{Entity, Task};
+use crate::state::{EntityKind, TaskKind};
+use crate::timeline::Keyframe;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -18,7 +19,7 @@ pub struct WorldFile {
     /// Free text.
     #[serde(default)]
     pub description: String,
-    /// Time t of the state, seconds.
+    /// Time t of the state `stam run` evaluates, and where `stam play` starts, seconds.
     #[serde(default)]
     pub time: f64,
     /// The representations of the scene; the first is the one `stam run` uses.
@@ -27,9 +28,13 @@ pub struct WorldFile {
     pub robot: RobotSpec,
     /// People, robots and objects.
     #[serde(default)]
-    pub entities: Vec<Entity>,
-    /// The tasks τ(t).
-    pub tasks: Vec<Task>,
+    pub entities: Vec<EntitySpec>,
+    /// CSV files of tracked people (`t,id,x,y[,heading]`, paths relative to the world file):
+    /// each id becomes a person moving along its track.
+    #[serde(default)]
+    pub track_files: Vec<String>,
+    /// The tasks τ(t), each with an optional time window.
+    pub tasks: Vec<TaskSpec>,
     /// The a-module: named signatures θ.
     pub library: BTreeMap<String, Signature>,
     /// The affordances A_E^i, by signature name.
@@ -175,6 +180,55 @@ impl SpaceSpec {
             | SpaceSpec::RoomsFromGrid { name, .. } => name,
         }
     }
+}
+
+/// An entity: standing at `pose`, or moving along `track`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EntitySpec {
+    /// Unique id, referenced by tasks.
+    pub id: String,
+    /// Person, robot or object.
+    pub kind: EntityKind,
+    /// Pose in the map frame (required without a track).
+    #[serde(default)]
+    pub pose: Option<Pose2>,
+    /// Velocity in the map frame, m/s (still entities only; a track gives its own).
+    #[serde(default)]
+    pub velocity: Point2,
+    /// Free tags.
+    #[serde(default)]
+    pub tags: Vec<String>,
+    /// Keyframes to move along.
+    #[serde(default)]
+    pub track: Option<TrackSpec>,
+}
+
+/// A track in the world file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackSpec {
+    /// Keyframes `(t: …, x: …, y: …, heading: Some(…))`, times strictly increasing.
+    pub keyframes: Vec<Keyframe>,
+    /// Stand at the first keyframe before it and at the last one after it (default: absent).
+    #[serde(default)]
+    pub hold: bool,
+}
+
+/// A task with its time window.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskSpec {
+    /// Follow, approach, avoid.
+    pub kind: TaskKind,
+    /// Id of the entity.
+    pub target: String,
+    /// Active from this time on, seconds (default: always).
+    #[serde(default)]
+    pub from: Option<f64>,
+    /// Active until this time, seconds (default: forever).
+    #[serde(default)]
+    pub to: Option<f64>,
 }
 
 /// A label for the grid cells inside a polygon.

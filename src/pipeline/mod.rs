@@ -8,16 +8,24 @@
 //! β    = select(B′ ⊂ areas of A_E ≥ threshold, reachable, not cropped)
 //! path = A*(robot → β, maximising m, never entering crop)
 //! ```
+//!
+//! The maps are kept in [`Maps`] (`maps.rs`), which recomputes only what a new state can
+//! change and only where A_E can be positive; [`Stam`] starts them afresh at every call, the
+//! live loop ([`crate::live`]) keeps them from tick to tick.
 
-use crate::affordance::{Affordance, Context, Windowed};
+mod maps;
+
+pub use maps::{Maps, UpdateStats};
+
+use crate::affordance::Affordance;
 use crate::compose::Phi;
 use crate::error::Error;
-use crate::gain::{check_lambda, gain_map};
+use crate::gain::check_lambda;
 use crate::geom::Pose2;
 use crate::map::AreaMap;
 use crate::plan::{AStar, Path, PlanRequest};
-use crate::select::{Goal, NoGoal, SelectInput, SelectParams, select};
-use crate::space::{Space, is_lethal};
+use crate::select::{Goal, NoGoal, SelectInput, SelectParams, Selector};
+use crate::space::Space;
 use crate::state::{Task, WorldState};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -104,7 +112,7 @@ impl Config {
 /// The result of a tick.
 #[derive(Debug, Clone)]
 pub struct Outcome {
-    /// A_E^i, by layer name.
+    /// A_E^i over every area, by layer name.
     pub layers: Vec<(String, AreaMap)>,
     /// A_E.
     pub composed: AreaMap,
@@ -139,10 +147,11 @@ pub struct Decision {
     pub select_time: Duration,
 }
 
-/// A STAM: the configuration plus what it keeps between ticks (windowed maps, planner scratch).
+/// A STAM: the configuration plus its scratch space (maps, selection and planner).
 pub struct Stam {
     config: Config,
-    windows: Vec<Windowed>,
+    maps: Maps,
+    selector: Selector,
     planner: AStar,
 }
 
@@ -150,8 +159,7 @@ impl Stam {
     /// A STAM with a checked configuration.
     pub fn new(config: Config) -> Result<Self, Error> {
         config.validate()?;
-        let windows = config.layers.iter().map(|_| Windowed::new()).collect();
-        Ok(Self { config, windows, planner: AStar::new() })
+        Ok(Self { config, maps: Maps::new(), selector: Selector::new(), planner: AStar::new() })
     }
 
     /// The configuration.
@@ -170,37 +178,30 @@ impl Stam {
         task: &Task,
         robot: Pose2,
     ) -> Result<Decision, Error> {
-        let n = space.len();
-        if cost.len() != n {
-            return Err(Error::Parameter(format!("cost map has {} values for {n} areas", cost.len())));
-        }
         let t0 = Instant::now();
-        let ctx = Context { space, state, task };
-        for (layer, w) in self.config.layers.iter().zip(&mut self.windows) {
-            w.update(&*layer.affordance, &ctx)?;
-        }
-        let maps: Vec<&[f32]> = self.windows.iter().map(|w| &w.map()[..]).collect();
-        let composed = self.config.phi.compose(&maps, self.config.unknown)?;
-        let gain = gain_map(cost, &composed, self.config.lambda)?;
-        let mut blocked: Vec<bool> = cost.iter().map(|&c| is_lethal(c)).collect();
-        for (layer, w) in self.config.layers.iter().zip(&self.windows) {
-            if let Some(c) = layer.crop_below {
-                for (b, &v) in blocked.iter_mut().zip(w.map().iter()) {
-                    *b |= v < c;
-                }
-            }
-        }
+        self.maps.update(&self.config, space, cost, state, task, true)?;
         let affordance_time = t0.elapsed();
         let t1 = Instant::now();
-        let target = state.entity(&task.target).map(|e| e.pose.position());
-        let input = SelectInput { likelihood: &composed, gain: &gain, blocked: &blocked, robot, target };
-        let goal = select(space, &input, &self.config.select);
-        Ok(Decision { composed, gain, blocked, goal, affordance_time, select_time: t1.elapsed() })
+        let goal = choose(&mut self.selector, &self.config, &self.maps, space, state, task, robot);
+        let m = &self.maps;
+        Ok(Decision {
+            composed: m.composed().clone(),
+            gain: m.gain().clone(),
+            blocked: m.blocked().to_vec(),
+            goal,
+            affordance_time,
+            select_time: t1.elapsed(),
+        })
     }
 
-    /// The maps A_E^i of the last [`Stam::decide`] or [`Stam::tick`], by layer name.
+    /// The maps A_E^i of the last [`Stam::decide`] or [`Stam::tick`], by layer name (NaN
+    /// where a layer was not evaluated: see [`Maps`]).
     pub fn layer_maps(&self) -> impl Iterator<Item = (&str, &AreaMap)> {
-        self.config.layers.iter().zip(&self.windows).map(|(l, w)| (l.name.as_str(), w.map()))
+        self.config
+            .layers
+            .iter()
+            .enumerate()
+            .filter_map(|(i, l)| self.maps.layer(i).map(|m| (l.name.as_str(), m)))
     }
 
     /// Runs one tick over `space`, whose normalised cost map is `cost`
@@ -231,7 +232,17 @@ impl Stam {
             }
             Err(_) => None,
         };
-        let layers = self.layer_maps().map(|(n, m)| (n.to_string(), m.clone())).collect();
+        // Every A_E^i in full: the maps kept only what φ needed.
+        let ctx = crate::affordance::Context { space, state, task };
+        let mut layers = Vec::with_capacity(self.config.layers.len());
+        for (layer, (name, m)) in self.config.layers.iter().zip(self.layer_maps()) {
+            let full = if m.iter().any(|v| v.is_nan()) {
+                crate::affordance::evaluate(&*layer.affordance, &ctx)?
+            } else {
+                m.clone()
+            };
+            layers.push((name.to_string(), full));
+        }
         Ok(Outcome {
             layers,
             composed: d.composed,
@@ -243,6 +254,29 @@ impl Stam {
             decision_time: d.select_time + t1.elapsed(),
         })
     }
+}
+
+/// β from maps brought up to date: candidates only in the region of interest when the
+/// threshold keeps every other area out.
+pub(crate) fn choose(
+    selector: &mut Selector,
+    config: &Config,
+    maps: &Maps,
+    space: &dyn Space,
+    state: &WorldState,
+    task: &Task,
+    robot: Pose2,
+) -> Result<Goal, NoGoal> {
+    let target = state.entity(&task.target).map(|e| e.pose.position());
+    let input = SelectInput {
+        likelihood: maps.composed(),
+        gain: maps.gain(),
+        blocked: maps.blocked(),
+        robot,
+        target,
+    };
+    let candidates = if config.select.threshold > 0.0 { maps.region() } else { None };
+    selector.select(space, &input, &config.select, candidates)
 }
 
 /// The following STAM of [`Library::following`](crate::library::Library::following): distance

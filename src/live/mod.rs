@@ -1,0 +1,298 @@
+//! The live STAM: a loop over time that keeps the previous tick.
+//!
+//! [`Live::tick`] takes s_E(t) (for instance from a [`Timeline`](crate::timeline::Timeline))
+//! and the robot's pose and brings everything up to date:
+//!
+//! 1. the maps A_E^i, A_E, m and the crop, recomputed only where they can have changed
+//!    ([`Maps`]); `full` in [`LiveParams`] recomputes everything instead, with the same result;
+//! 2. **stable goals**: the previous β is kept while it stays admissible (A_E ≥ threshold, not
+//!    cropped, reachable), unless the goal selection would now choose one whose gain beats β's
+//!    by more than the margin δ (`switch_margin`). Two goals within δ of each other never make
+//!    β flicker;
+//! 3. **replanning** only when β changed, the path crosses an area that is now blocked
+//!    (cropped or lethal), or the robot is more than `off_path` metres from its path; otherwise
+//!    the path is kept, cut to start where the robot is.
+//!
+//! The task is the first of τ(t); when it changes, β is chosen afresh.
+
+mod drive;
+
+pub use drive::{Drive, RobotMode};
+
+use crate::error::Error;
+use crate::geom::Pose2;
+use crate::pipeline::{Config, Maps, UpdateStats, choose};
+use crate::plan::{AStar, Path, PlanRequest};
+use crate::select::{Goal, NoGoal, Selector};
+use crate::space::{AreaId, Space};
+use crate::state::{Task, WorldState};
+use std::time::Instant;
+
+/// How the loop keeps goals and paths.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LiveParams {
+    /// δ: a new goal replaces an admissible β only when its gain is higher by more than this.
+    pub switch_margin: f32,
+    /// Replan when the robot is farther than this from its path, metres.
+    pub off_path: f64,
+    /// Recompute every map over every area at every tick (for checking the incremental path).
+    pub full: bool,
+}
+
+impl Default for LiveParams {
+    /// δ = 0.05, off path beyond 0.5 m, incremental.
+    fn default() -> Self {
+        Self { switch_margin: 0.05, off_path: 0.5, full: false }
+    }
+}
+
+impl LiveParams {
+    /// Checks δ ∈ [0, 1] and a finite off-path distance > 0.
+    pub fn validate(&self) -> Result<(), crate::ParamError> {
+        let check =
+            |what, ok, expected, value| crate::ParamError::check("live loop", what, ok, expected, value);
+        check(
+            "switch_margin",
+            (0.0..=1.0).contains(&self.switch_margin),
+            "in [0, 1]",
+            self.switch_margin as f64,
+        )?;
+        check("off_path", self.off_path.is_finite() && self.off_path > 0.0, "finite and > 0", self.off_path)
+    }
+}
+
+/// Time spent in each stage of a tick, milliseconds.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct StageTimes {
+    /// Layers, φ, gain and crop.
+    pub maps: f64,
+    /// Goal selection.
+    pub select: f64,
+    /// Planning (0 when the path was kept).
+    pub plan: f64,
+    /// The whole tick.
+    pub total: f64,
+}
+
+/// What one tick found.
+#[derive(Debug, Clone)]
+pub struct Tick {
+    /// The time t.
+    pub t: f64,
+    /// The task the tick was for (the first of τ(t)), if any.
+    pub task: Option<Task>,
+    /// β, or why there is none.
+    pub goal: Result<Goal, NoGoal>,
+    /// β is not the previous tick's β (or there was none).
+    pub goal_changed: bool,
+    /// The path was planned afresh this tick.
+    pub replanned: bool,
+    /// The path from the robot to β.
+    pub path: Option<Path>,
+    /// What the map update did.
+    pub stats: UpdateStats,
+    /// Where the time went.
+    pub times: StageTimes,
+}
+
+/// A STAM running over one space and cost map, tick after tick.
+pub struct Live<'a> {
+    space: &'a dyn Space,
+    cost: &'a [f32],
+    config: Config,
+    params: LiveParams,
+    maps: Maps,
+    selector: Selector,
+    planner: AStar,
+    task: Option<Task>,
+    goal: Option<Goal>,
+    path: Option<Path>,
+}
+
+impl<'a> Live<'a> {
+    /// A loop over `space`, whose normalised cost map is `cost`.
+    pub fn new(
+        space: &'a dyn Space,
+        cost: &'a [f32],
+        config: Config,
+        params: LiveParams,
+    ) -> Result<Self, Error> {
+        config.validate()?;
+        params.validate()?;
+        if cost.len() != space.len() {
+            return Err(Error::Parameter(format!(
+                "cost map has {} values for {} areas",
+                cost.len(),
+                space.len()
+            )));
+        }
+        Ok(Self {
+            space,
+            cost,
+            config,
+            params,
+            maps: Maps::new(),
+            selector: Selector::new(),
+            planner: AStar::new(),
+            task: None,
+            goal: None,
+            path: None,
+        })
+    }
+
+    /// The maps of the last tick.
+    pub fn maps(&self) -> &Maps {
+        &self.maps
+    }
+    /// The configuration.
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// One tick at `state.time()` with the robot at `robot`.
+    pub fn tick(&mut self, state: &WorldState, robot: Pose2) -> Result<Tick, Error> {
+        let t0 = Instant::now();
+        let mut times = StageTimes::default();
+        let Some(task) = state.tasks().first().cloned() else {
+            self.task = None;
+            let changed = self.goal.take().is_some();
+            self.path = None;
+            times.total = ms(t0);
+            return Ok(Tick {
+                t: state.time(),
+                task: None,
+                goal: Err(NoGoal::Invalid("no task is active at this time".into())),
+                goal_changed: changed,
+                replanned: false,
+                path: None,
+                stats: UpdateStats::default(),
+                times,
+            });
+        };
+        if self.task.as_ref() != Some(&task) {
+            self.goal = None;
+            self.path = None;
+            self.task = Some(task.clone());
+        }
+        let stats = self.maps.update(&self.config, self.space, self.cost, state, &task, self.params.full)?;
+        times.maps = ms(t0);
+        let t1 = Instant::now();
+        let fresh = choose(&mut self.selector, &self.config, &self.maps, self.space, state, &task, robot);
+        let kept = self.keep(&fresh, state, &task);
+        let goal = match (kept, fresh) {
+            (Some(g), _) => Ok(g),
+            (None, f) => f,
+        };
+        times.select = ms(t1);
+        let goal_changed = match (&goal, &self.goal) {
+            (Ok(g), Some(prev)) => g.area != prev.area,
+            (Ok(_), None) => true,
+            (Err(_), prev) => prev.is_some(),
+        };
+        let t2 = Instant::now();
+        let start = self.space.locate(robot.position());
+        let mut replanned = false;
+        match (&goal, start) {
+            (Ok(g), Some(start)) => {
+                let keep_path =
+                    !goal_changed && self.path.as_ref().is_some_and(|p| self.path_holds(p, start, robot));
+                if keep_path {
+                    if let Some(p) = self.path.as_mut() {
+                        trim(self.space, p, start);
+                    }
+                } else {
+                    let req = PlanRequest {
+                        start,
+                        goal: g.area,
+                        gain: Some(self.maps.gain()),
+                        blocked: Some(self.maps.blocked()),
+                        gain_weight: self.config.gain_weight,
+                    };
+                    self.path = self.planner.plan(self.space, &req)?;
+                    replanned = true;
+                }
+            }
+            _ => self.path = None,
+        }
+        times.plan = ms(t2);
+        self.goal = goal.as_ref().ok().copied();
+        times.total = ms(t0);
+        Ok(Tick {
+            t: state.time(),
+            task: Some(task),
+            goal,
+            goal_changed,
+            replanned,
+            path: self.path.clone(),
+            stats,
+            times,
+        })
+    }
+
+    /// The previous β, brought up to date, if it stays: admissible now, and the fresh choice
+    /// does not beat its gain by more than δ.
+    fn keep(&self, fresh: &Result<Goal, NoGoal>, state: &WorldState, task: &Task) -> Option<Goal> {
+        let prev = self.goal?;
+        let fresh = fresh.as_ref().ok()?;
+        let a = prev.area;
+        let (likelihood, gain) = (self.maps.composed()[a], self.maps.gain()[a]);
+        let admissible = likelihood >= self.config.select.threshold && !self.maps.blocked()[a];
+        if !admissible || fresh.area == a || fresh.gain > gain + self.params.switch_margin {
+            return None;
+        }
+        // Reachable: its region is the one the fresh choice reached, or a path exists.
+        let reachable = self.path.as_ref().is_some_and(|p| p.areas.last() == Some(&a));
+        if !reachable {
+            return None;
+        }
+        let c = self.space.centre(a);
+        let heading = match state.entity(&task.target) {
+            Some(t) if t.pose.position().dist(c) > 1e-9 => (t.pose.y - c.y).atan2(t.pose.x - c.x),
+            _ => prev.pose.heading,
+        };
+        Some(Goal {
+            pose: Pose2::new(c.x, c.y, heading),
+            gain,
+            likelihood,
+            admissible: fresh.admissible,
+            ..prev
+        })
+    }
+
+    /// The kept path still serves: it crosses no blocked area from the robot on, and the robot
+    /// is on it (within `off_path`).
+    fn path_holds(&self, path: &Path, start: AreaId, robot: Pose2) -> bool {
+        let blocked = self.maps.blocked();
+        let here = robot.position();
+        let Some(k) = nearest_on_path(self.space, path, here) else {
+            return false;
+        };
+        let near = self.space.centre(path.areas[k]).dist(here) <= self.params.off_path;
+        let on = path.areas.get(k) == Some(&start) || near;
+        on && path.areas[k + 1..].iter().all(|&a| !blocked[a])
+    }
+}
+
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// The index of the path area nearest to `p`.
+fn nearest_on_path(space: &dyn Space, path: &Path, p: crate::geom::Point2) -> Option<usize> {
+    (0..path.areas.len()).min_by(|&i, &j| {
+        space.centre(path.areas[i]).dist2(p).total_cmp(&space.centre(path.areas[j]).dist2(p))
+    })
+}
+
+/// Cuts the path to start at `start` when it passes there.
+fn trim(space: &dyn Space, path: &mut Path, start: AreaId) {
+    if let Some(k) = path.areas.iter().position(|&a| a == start)
+        && k > 0
+    {
+        path.areas.drain(..k);
+        path.length = crate::plan::path_length(space, &path.areas, &mut Vec::new());
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,174 @@
+use super::*;
+use crate::affordance::{Affordance, AffordanceError, Context, Evaluator};
+use crate::compose::Phi;
+use crate::costmap::{Inflation, costmap};
+use crate::geom::Point2;
+use crate::pipeline::Layer;
+use crate::prelude::*;
+use crate::select::Criterion;
+use crate::timeline::{Actor, Keyframe, TaskWindow, Timeline, Track};
+use proptest::prelude::*;
+
+/// A 12 m × 8 m room at 0.1 m with a wall segment and a pillar.
+fn room() -> GridSpace {
+    let mut rows: Vec<String> = Vec::new();
+    for r in 0..80 {
+        let row: String = (0..120)
+            .map(|c| {
+                let wall = r == 0 || r == 79 || c == 0 || c == 119;
+                let segment = c == 60 && (10..50).contains(&r);
+                let pillar = (30..34).contains(&c) && (55..59).contains(&r);
+                if wall || segment || pillar { '#' } else { '.' }
+            })
+            .collect();
+        rows.push(row);
+    }
+    let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
+    GridSpace::from_ascii(&refs, 0.1, Point2::default(), ".", "").unwrap()
+}
+
+fn following(phi: Phi) -> Config {
+    let mut c = Config::new(vec![
+        Layer::new("band", DistanceBand::new(1.0, 2.0, 0.5).unwrap()),
+        Layer::new("behind", BearingSector { use_motion: true, ..BearingSector::behind(0.7, 1.0).unwrap() }),
+        Layer::new("personal", PersonalSpace { exclude_target: true, ..Default::default() }).crop_below(0.3),
+        Layer::new("visible", Visibility { max_range: 6.0, soft: 1.0 }),
+    ]);
+    c.phi = phi;
+    c.select.criterion = Criterion::Nearest;
+    c
+}
+
+fn walker(id: &str, keys: &[(f64, f64, f64)]) -> Actor {
+    let keys: Vec<Keyframe> = keys.iter().map(|&(t, x, y)| Keyframe { t, x, y, heading: None }).collect();
+    Actor {
+        entity: Entity::new(id, EntityKind::Person, Pose2::default()),
+        track: Some(Track::new(id, keys, true).unwrap()),
+    }
+}
+
+fn same_bits(a: &[f32], b: &[f32]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+    /// Over random tracks, the incremental loop and one that recomputes everything at every
+    /// tick give the same maps bit for bit, the same β and the same path.
+    #[test]
+    fn incremental_ticks_equal_full_recomputes(
+        alice in proptest::collection::vec((1.5f64..10.5, 1.5f64..6.5), 2..5),
+        bob in proptest::collection::vec((1.5f64..10.5, 1.5f64..6.5), 2..4),
+        robot in (1.0f64..11.0, 1.0f64..7.0),
+        product in proptest::bool::ANY,
+    ) {
+        let g = room();
+        let cost = costmap(&g, &Inflation::new(0.15, 0.5, 8.0).unwrap());
+        let keys = |pts: &[(f64, f64)], dt: f64| -> Vec<(f64, f64, f64)> {
+            pts.iter().enumerate().map(|(k, &(x, y))| (k as f64 * dt, x, y)).collect()
+        };
+        let actors = vec![walker("alice", &keys(&alice, 2.0)), walker("bob", &keys(&bob, 3.0))];
+        let tasks = vec![TaskWindow { task: Task::new(TaskKind::Follow, "alice"), from: None, to: None }];
+        let timeline = Timeline::new(actors, tasks).unwrap();
+        let phi = if product { Phi::Product } else { Phi::WeightedGeometricMean(vec![1.0, 0.5, 1.0, 1.0]) };
+        let config = following(phi);
+        let mut inc = Live::new(&g, &cost, config.clone(), LiveParams::default()).unwrap();
+        let mut full = Live::new(&g, &cost, config, LiveParams { full: true, ..LiveParams::default() }).unwrap();
+        let mut pose = Pose2::new(robot.0, robot.1, 0.0);
+        if g.locate(pose.position()).is_some_and(|a| !g.passable(a)) {
+            pose = Pose2::new(5.0, 6.5, 0.0);
+        }
+        let drive = Drive::default();
+        let mut partial = 0;
+        for k in 0..25 {
+            let s = timeline.at(k as f64 * 0.4).unwrap();
+            let a = inc.tick(&s, pose).unwrap();
+            let b = full.tick(&s, pose).unwrap();
+            prop_assert!(same_bits(inc.maps().composed(), full.maps().composed()), "A_E at tick {}", k);
+            prop_assert!(same_bits(inc.maps().gain(), full.maps().gain()), "gain at tick {}", k);
+            prop_assert_eq!(inc.maps().blocked(), full.maps().blocked());
+            prop_assert_eq!(a.goal.as_ref().ok().map(|g| g.area), b.goal.as_ref().ok().map(|g| g.area));
+            prop_assert_eq!(a.path.as_ref().map(|p| &p.areas), b.path.as_ref().map(|p| &p.areas));
+            prop_assert_eq!(a.replanned, b.replanned);
+            if a.stats.recomposed < g.len() {
+                partial += 1;
+            }
+            if let (Some(p), Ok(goal)) = (&a.path, &a.goal) {
+                pose = drive.advance(&g, p, pose, goal.pose.heading, 0.4);
+            }
+        }
+        prop_assert!(partial > 10, "most ticks are incremental ({partial} of 25)");
+    }
+}
+
+/// Two spots whose likelihoods take turns being higher by 0.02.
+struct Seesaw {
+    left: Point2,
+    right: Point2,
+}
+
+struct SeesawEval {
+    left: Point2,
+    right: Point2,
+    sign: f32,
+}
+
+impl Evaluator for SeesawEval {
+    fn value(&self, _a: AreaId, at: Point2) -> f32 {
+        if at.dist(self.left) < 0.25 {
+            0.9 + 0.01 * self.sign
+        } else if at.dist(self.right) < 0.25 {
+            0.9 - 0.01 * self.sign
+        } else {
+            0.0
+        }
+    }
+}
+
+impl Affordance for Seesaw {
+    fn prepare<'a>(&'a self, ctx: &Context<'a>) -> Result<Box<dyn Evaluator + 'a>, AffordanceError> {
+        let sign = if (ctx.state.time() as i64) % 2 == 0 { 1.0 } else { -1.0 };
+        Ok(Box::new(SeesawEval { left: self.left, right: self.right, sign }))
+    }
+}
+
+fn seesaw(margin: f32) -> usize {
+    let g = room();
+    let cost = costmap(&g, &Inflation::none());
+    let mut c = Config::new(vec![Layer::new(
+        "seesaw",
+        Seesaw { left: Point2::new(3.0, 6.0), right: Point2::new(9.0, 6.0) },
+    )]);
+    c.lambda = 0.0;
+    let params = LiveParams { switch_margin: margin, ..LiveParams::default() };
+    let mut live = Live::new(&g, &cost, c, params).unwrap();
+    let tasks = vec![Task::new(TaskKind::Approach, "x")];
+    let x = Entity::new("x", EntityKind::Object, Pose2::new(6.0, 7.0, 0.0));
+    let mut switches = 0;
+    for k in 0..10 {
+        let s = WorldState::new(k as f64, vec![x.clone()], tasks.clone()).unwrap();
+        let tick = live.tick(&s, Pose2::new(6.0, 2.0, 0.0)).unwrap();
+        assert!(tick.goal.is_ok());
+        switches += usize::from(tick.goal_changed && k > 0);
+    }
+    switches
+}
+
+#[test]
+fn goals_within_the_margin_do_not_flicker() {
+    assert_eq!(seesaw(0.0), 9, "without a margin β follows every swap");
+    assert_eq!(seesaw(0.05), 0, "with δ = 0.05 > 0.02 β stays");
+}
+
+#[test]
+fn no_task_no_goal_and_bad_parameters_are_refused() {
+    let g = room();
+    let cost = costmap(&g, &Inflation::none());
+    let mut live = Live::new(&g, &cost, following(Phi::Product), LiveParams::default()).unwrap();
+    let s = WorldState::new(0.0, vec![], vec![]).unwrap();
+    let tick = live.tick(&s, Pose2::new(2.0, 2.0, 0.0)).unwrap();
+    assert!(tick.goal.is_err() && tick.task.is_none());
+    let bad = LiveParams { switch_margin: -0.1, ..LiveParams::default() };
+    assert!(Live::new(&g, &cost, following(Phi::Product), bad).is_err());
+    assert!(Live::new(&g, &cost[..10], following(Phi::Product), LiveParams::default()).is_err());
+}

@@ -1,0 +1,310 @@
+//! The maps of a STAM kept from one tick to the next: A_E^i, A_E, the gain map m and the
+//! cropped areas, brought to a new s_E(t) by recomputing only what can have changed.
+//!
+//! **What can matter.** When φ is 0 wherever one input is 0 ([`Phi::absorbs_zero`]: a product,
+//! a minimum, a weighted geometric mean) and that input has a bounded support outside which it
+//! is 0 (a distance band), A_E is 0 outside that disc whatever the other layers say. The
+//! smallest such disc is the *region of interest*: scoring layers are evaluated only there
+//! (elsewhere their maps hold NaN, "not evaluated"), A_E is 0 outside it, the gain there is
+//! λ(1 − cost), and selection looks for candidates only inside it. Constraint layers
+//! (`crop_below`) are evaluated over their whole support, since the planner must avoid what they
+//! crop anywhere.
+//!
+//! **What changed.** A layer is evaluated again only when its evaluator's
+//! [`inputs`](crate::affordance::Evaluator::inputs) differ from the last tick's (or are
+//! unknown), or, for a scoring layer, when the region of interest moved; with a bounded support
+//! on both ticks only the old and the new disc are written. A_E, m and the crop are then
+//! recomputed over the areas written. [`Maps::update`] with `full = true` recomputes everything
+//! instead; the two give the same maps (a property test over random tracks holds them to it).
+
+use super::Config;
+use crate::affordance::{Context, Evaluator, Support};
+use crate::error::Error;
+use crate::gain::gain_at;
+use crate::map::AreaMap;
+use crate::space::{AreaId, Space, is_lethal};
+use crate::state::{Task, WorldState};
+
+/// A disc of the space and the areas whose centres it holds.
+#[derive(Debug, Clone, Default)]
+struct Window {
+    disc: Option<(crate::geom::Point2, f64)>,
+    areas: Vec<AreaId>,
+}
+
+impl Window {
+    fn of(space: &dyn Space, centre: crate::geom::Point2, radius: f64) -> Self {
+        let mut areas = Vec::new();
+        space.areas_within(centre, radius, &mut areas);
+        Self { disc: Some((centre, radius)), areas }
+    }
+}
+
+/// One layer's map and what it was computed from.
+#[derive(Debug, Clone, Default)]
+struct LayerState {
+    map: AreaMap,
+    /// The support of the last evaluation.
+    support: Option<Support>,
+    /// The inputs of the last evaluation (bit patterns; `None`: unknown).
+    inputs: Option<Vec<u64>>,
+    /// Evaluated only inside the region of interest (a scoring layer).
+    restricted: bool,
+    /// The region of interest it was evaluated over, when restricted.
+    over: Option<(crate::geom::Point2, f64)>,
+    valid: bool,
+}
+
+/// What the last [`Maps::update`] did.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct UpdateStats {
+    /// Area evaluations by the layers (one area of one layer counts one).
+    pub evaluated: usize,
+    /// Areas whose A_E, gain and crop were recomputed.
+    pub recomposed: usize,
+    /// Layers evaluated again.
+    pub layers_changed: usize,
+    /// Areas in the region of interest (all areas when there is none).
+    pub region: usize,
+}
+
+/// The maps of a STAM over one space and one cost map, kept between ticks. Call
+/// [`Maps::update`] with the same space and cost map every time (a different one needs a new
+/// `Maps`, or [`Maps::reset`]).
+#[derive(Debug, Clone, Default)]
+pub struct Maps {
+    n: usize,
+    layers: Vec<LayerState>,
+    composed: AreaMap,
+    gain: AreaMap,
+    blocked: Vec<bool>,
+    roi: Window,
+    in_roi: Vec<bool>,
+    has_roi: bool,
+    dirty: Vec<AreaId>,
+    /// Per area, the update that last recomposed it (to recompose each area once).
+    seen: Vec<u32>,
+    generation: u32,
+    buf: Vec<f32>,
+    stats: UpdateStats,
+}
+
+fn bits(v: Option<Vec<f64>>) -> Option<Vec<u64>> {
+    v.map(|v| v.into_iter().map(f64::to_bits).collect())
+}
+
+impl Maps {
+    /// Empty maps, filled by the first [`Maps::update`].
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Forgets everything: the next update recomputes all.
+    pub fn reset(&mut self) {
+        self.n = 0;
+    }
+
+    /// A_E.
+    pub fn composed(&self) -> &AreaMap {
+        &self.composed
+    }
+    /// The gain map m.
+    pub fn gain(&self) -> &AreaMap {
+        &self.gain
+    }
+    /// Areas the robot may not enter: lethal cost, or cropped by a constraint layer.
+    pub fn blocked(&self) -> &[bool] {
+        &self.blocked
+    }
+    /// A_E^i of layer `i` (NaN where it was not evaluated: outside the region of interest).
+    pub fn layer(&self, i: usize) -> Option<&AreaMap> {
+        self.layers.get(i).map(|l| &l.map)
+    }
+    /// What the last update did.
+    pub fn stats(&self) -> UpdateStats {
+        self.stats
+    }
+    /// The areas that can reach a positive A_E (the region of interest), or `None` when every
+    /// area can.
+    pub fn region(&self) -> Option<&[AreaId]> {
+        self.has_roi.then_some(&self.roi.areas[..])
+    }
+
+    fn initialise(&mut self, config: &Config, space: &dyn Space, cost: &[f32]) {
+        let n = space.len();
+        let lambda = config.lambda as f32;
+        self.n = n;
+        self.layers = config.layers.iter().map(|_| LayerState::default()).collect();
+        self.composed = AreaMap::filled(n, 0.0);
+        self.gain = AreaMap::from_vec(cost.iter().map(|&c| gain_at(c, 0.0, lambda)).collect());
+        self.blocked = cost.iter().map(|&c| is_lethal(c)).collect();
+        self.roi = Window::default();
+        self.in_roi = vec![false; n];
+        self.has_roi = false;
+    }
+
+    /// Brings the maps to `state` for `task`. `full` recomputes every map over every area, as
+    /// a first tick does.
+    pub fn update(
+        &mut self,
+        config: &Config,
+        space: &dyn Space,
+        cost: &[f32],
+        state: &WorldState,
+        task: &Task,
+        full: bool,
+    ) -> Result<UpdateStats, Error> {
+        let n = space.len();
+        if cost.len() != n {
+            return Err(Error::Parameter(format!("cost map has {} values for {n} areas", cost.len())));
+        }
+        let first = self.n != n || self.layers.len() != config.layers.len();
+        if first || full {
+            self.initialise(config, space, cost);
+        }
+        let ctx = Context { space, state, task };
+        let evaluators: Vec<Box<dyn Evaluator + '_>> =
+            config.layers.iter().map(|l| l.affordance.prepare(&ctx)).collect::<Result<_, _>>()?;
+        let mut stats = UpdateStats::default();
+        // The region of interest: the smallest zero-outside support of an absorbing input.
+        let roi_disc = evaluators
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| config.phi.absorbs_zero(*i))
+            .filter_map(|(_, e)| e.support())
+            .filter(|s| s.outside == 0.0)
+            .map(|s| (s.centre, s.radius))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        let old_roi = std::mem::take(&mut self.roi);
+        let had_roi = self.has_roi;
+        self.roi = match roi_disc {
+            Some((c, r)) if old_roi.disc == Some((c, r)) => old_roi.clone(),
+            Some((c, r)) => Window::of(space, c, r),
+            None => Window::default(),
+        };
+        self.has_roi = roi_disc.is_some();
+        let roi_moved = old_roi.disc != self.roi.disc || had_roi != self.has_roi;
+        if roi_moved {
+            for &a in &old_roi.areas {
+                self.in_roi[a] = false;
+            }
+            for &a in &self.roi.areas {
+                self.in_roi[a] = true;
+            }
+        }
+        stats.region = if self.has_roi { self.roi.areas.len() } else { n };
+        let mut dirty = std::mem::take(&mut self.dirty);
+        dirty.clear();
+        let mut everything = false;
+        for ((layer, ev), st) in config.layers.iter().zip(&evaluators).zip(&mut self.layers) {
+            let inputs = bits(ev.inputs());
+            let support = ev.support();
+            let restricted = self.has_roi && layer.crop_below.is_none();
+            let same_inputs = st.valid && inputs.is_some() && inputs == st.inputs && support == st.support;
+            let same_extent = st.restricted == restricted && (!restricted || st.over == self.roi.disc);
+            if same_inputs && same_extent {
+                continue;
+            }
+            stats.layers_changed += 1;
+            if restricted {
+                // Inside the region of interest only; NaN elsewhere.
+                if !st.valid || !st.restricted || st.map.len() != n {
+                    st.map = AreaMap::filled(n, f32::NAN);
+                    everything = true;
+                } else if let Some((c, r)) = st.over {
+                    if Some((c, r)) != self.roi.disc {
+                        for &a in &old_roi.areas {
+                            st.map[a] = f32::NAN;
+                        }
+                        dirty.extend_from_slice(&old_roi.areas);
+                    }
+                }
+                for &a in &self.roi.areas {
+                    st.map[a] = ev.value(a, space.centre(a));
+                }
+                stats.evaluated += self.roi.areas.len();
+                dirty.extend_from_slice(&self.roi.areas);
+                st.over = self.roi.disc;
+            } else {
+                match (st.valid && !st.restricted && st.map.len() == n, st.support, support) {
+                    (true, Some(old), Some(new)) if old.outside == new.outside => {
+                        let mut areas = Vec::new();
+                        space.areas_within(old.centre, old.radius, &mut areas);
+                        for &a in &areas {
+                            st.map[a] = new.outside;
+                        }
+                        dirty.extend_from_slice(&areas);
+                        space.areas_within(new.centre, new.radius, &mut areas);
+                        for &a in &areas {
+                            st.map[a] = ev.value(a, space.centre(a));
+                        }
+                        stats.evaluated += areas.len();
+                        dirty.extend_from_slice(&areas);
+                    }
+                    _ => {
+                        if st.map.len() != n {
+                            st.map = AreaMap::filled(n, 0.0);
+                        }
+                        crate::affordance::fill(&**ev, space, &mut st.map);
+                        stats.evaluated += n;
+                        everything = true;
+                    }
+                }
+                st.over = None;
+            }
+            st.inputs = inputs;
+            st.support = support;
+            st.restricted = restricted;
+            st.valid = true;
+        }
+        if roi_moved {
+            dirty.extend_from_slice(&old_roi.areas);
+            dirty.extend_from_slice(&self.roi.areas);
+            if had_roi != self.has_roi {
+                everything = true;
+            }
+        }
+        // A_E, m and the crop where anything was written.
+        if everything {
+            dirty.clear();
+            dirty.extend(0..n);
+        }
+        if !everything {
+            // Each area once (the old and the new discs overlap).
+            if self.seen.len() != n || self.generation == u32::MAX {
+                self.seen = vec![0; n];
+                self.generation = 0;
+            }
+            self.generation += 1;
+            let (seen, current) = (&mut self.seen, self.generation);
+            dirty.retain(|&a| std::mem::replace(&mut seen[a], current) != current);
+        }
+        let lambda = config.lambda as f32;
+        let mut buf = std::mem::take(&mut self.buf);
+        buf.resize(self.layers.len(), 0.0);
+        for &a in &dirty {
+            let composed = if self.has_roi && !self.in_roi[a] {
+                0.0
+            } else {
+                for (b, l) in buf.iter_mut().zip(&self.layers) {
+                    *b = l.map[a];
+                }
+                config.phi.combine(&buf, config.unknown)
+            };
+            self.composed[a] = composed;
+            self.gain[a] = gain_at(cost[a], composed, lambda);
+            let mut blocked = is_lethal(cost[a]);
+            for (layer, l) in config.layers.iter().zip(&self.layers) {
+                if let Some(c) = layer.crop_below {
+                    blocked |= l.map[a] < c;
+                }
+            }
+            self.blocked[a] = blocked;
+        }
+        stats.recomposed = dirty.len();
+        self.buf = buf;
+        self.dirty = dirty;
+        self.stats = stats;
+        Ok(stats)
+    }
+}
