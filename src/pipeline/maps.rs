@@ -211,13 +211,13 @@ impl Maps {
                 if !st.valid || !st.restricted || st.map.len() != n {
                     st.map = AreaMap::filled(n, f32::NAN);
                     everything = true;
-                } else if let Some((c, r)) = st.over {
-                    if Some((c, r)) != self.roi.disc {
-                        for &a in &old_roi.areas {
-                            st.map[a] = f32::NAN;
-                        }
-                        dirty.extend_from_slice(&old_roi.areas);
+                } else if let Some(over) = st.over
+                    && Some(over) != self.roi.disc
+                {
+                    for &a in &old_roi.areas {
+                        st.map[a] = f32::NAN;
                     }
+                    dirty.extend_from_slice(&old_roi.areas);
                 }
                 for &a in &self.roi.areas {
                     st.map[a] = ev.value(a, space.centre(a));

@@ -2,7 +2,7 @@
 //!
 //! A map is coloured with viridis (0 dark blue, 1 yellow) over its representation: grid cells
 //! (averaged into blocks of at most 400 × 400 for big maps; obstacles dark grey), room polygons,
-//! or graph places (discs) with their edges. On top: the path (white), the people (red, with a
+//! or graph places (discs) with their edges. On top: the path (white, edged in black), the people (red, with a
 //! heading tick), the robot (blue) and the goal (green, facing its heading); a colour bar on
 //! the right; axes in metres.
 
@@ -94,13 +94,13 @@ fn picture_bounds(built: &Built) -> (Point2, Point2) {
 
 const PLOT_W: u32 = 800;
 
-fn panel_height(built: &Built) -> u32 {
+pub(super) fn panel_height(built: &Built) -> u32 {
     let (lo, hi) = picture_bounds(built);
     let (wm, hm) = ((hi.x - lo.x).max(1e-6), (hi.y - lo.y).max(1e-6));
     ((PLOT_W as f64 * hm / wm) as u32).clamp(200, 1000) + 90
 }
 
-fn draw_into<DB: DrawingBackend>(
+pub(super) fn draw_into<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     p: &Panel,
 ) -> Result<(), String> {
@@ -197,6 +197,10 @@ fn draw_into<DB: DrawingBackend>(
     if overlay.path.len() >= 2 {
         let pts: Vec<(f64, f64)> =
             overlay.path.iter().map(|&a| space.centre(a)).map(|c| (c.x, c.y)).collect();
+        // White inside a black edge: visible on the colour map and on a white background.
+        chart
+            .draw_series(std::iter::once(PathElement::new(pts.clone(), BLACK.stroke_width(5))))
+            .map_err(|e| err(&e))?;
         chart
             .draw_series(std::iter::once(PathElement::new(pts, WHITE.stroke_width(3))))
             .map_err(|e| err(&e))?;

@@ -5,10 +5,14 @@
 //! | file | what |
 //! | --- | --- |
 //! | `map.rs` | affordance, cost and gain maps over any representation, with people, robot, goal and path |
+//! | `anim.rs` | animated GIFs of maps over time, a frame at a time |
 //! | `chart.rs` | line charts of means with ± standard-deviation bars (experiment results) |
 
+mod anim;
 mod chart;
 mod map;
+
+pub use anim::Animation;
 
 pub use chart::{Chart, Series, draw_charts};
 pub use map::{Overlay, Panel, draw_map, draw_panels};
@@ -29,7 +33,7 @@ pub struct RenderError {
 
 static FONT: Once = Once::new();
 
-fn font() {
+pub(crate) fn font() {
     FONT.call_once(|| {
         // Registering the embedded font cannot fail for a valid TTF; a failure only costs text.
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());

@@ -105,3 +105,52 @@ fn movingai_errors_name_the_line() {
     assert_eq!((report["matched"].as_u64(), report["repeats"].as_u64()), (Some(1), Some(3)));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `stam play` on the bundled world with time: one JSON line per tick, the task switching at
+/// its window, and the same lines when every map is recomputed at every tick.
+#[test]
+fn play_gives_a_line_per_tick_and_the_same_with_full_recomputes() {
+    let run = |extra: &[&str]| {
+        let mut args =
+            vec!["play", "worlds/office-day.ron", "--from", "58", "--to", "62", "--rate", "5", "--json"];
+        args.extend_from_slice(extra);
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam")).args(&args).output().expect("runs");
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).expect("utf-8")
+    };
+    let inc = run(&[]);
+    let lines: Vec<serde_json::Value> = inc.lines().map(|l| serde_json::from_str(l).expect("json")).collect();
+    assert_eq!(lines.len(), 21);
+    assert_eq!(lines[0]["task"]["target"], "bob");
+    assert_eq!(lines[20]["task"]["target"], "alice");
+    assert!(lines.iter().all(|l| l["goal"]["x"].is_number()), "a goal at every tick");
+    let strip = |s: &str| -> Vec<serde_json::Value> {
+        s.lines()
+            .map(|l| {
+                let mut v: serde_json::Value = serde_json::from_str(l).expect("json");
+                for k in ["ms", "stages_ms", "areas_evaluated", "areas_recomposed"] {
+                    v.as_object_mut().expect("object").remove(k);
+                }
+                v
+            })
+            .collect()
+    };
+    assert_eq!(strip(&inc), strip(&run(&["--full"])));
+}
+
+#[test]
+fn play_refuses_bad_arguments_with_exit_2() {
+    for (args, want) in [
+        (vec!["--rate", "0"], "--rate"),
+        (vec!["--from", "20", "--to", "10"], "comes before"),
+        (vec!["--speed=-1"], "speed"),
+        (vec!["--margin", "2"], "switch_margin"),
+    ] {
+        let mut all = vec!["play", "worlds/office-day.ron"];
+        all.extend_from_slice(&args);
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam")).args(&all).output().expect("runs");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+}

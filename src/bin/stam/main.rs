@@ -96,6 +96,8 @@ enum Command {
         #[command(subcommand)]
         command: MapCommand,
     },
+    /// Plays a world over time: the live loop, a tick per 1/rate seconds, with stable goals.
+    Play(play::PlayArgs),
     /// Learns signatures from demonstrations (Gaussian mixtures by EM, k by BIC, GMR queries).
     Learn {
         #[command(subcommand)]
@@ -113,70 +115,6 @@ enum MapCommand {
         #[arg(long)]
         json: bool,
     },
-}
-
-#[derive(Subcommand)]
-enum LearnCommand {
-    /// Fits mixtures of 1..=k-max components and keeps the one of lowest BIC.
-    Fit {
-        /// The CSV file (a header row, then numbers).
-        data: PathBuf,
-        /// Columns to fit, comma-separated (default: all). Not with --frame.
-        #[arg(long, value_delimiter = ',')]
-        columns: Option<Vec<String>>,
-        /// Learn a pose signature from demonstration columns (target_x, …, follower_heading):
-        /// `target` (the follower in the target's frame) or `absolute` (the paper's six raw
-        /// values).
-        #[arg(long, value_parser = parse_frame)]
-        frame: Option<stam::learn::Frame>,
-        /// Largest number of components.
-        #[arg(long, default_value_t = 8)]
-        k_max: usize,
-        /// EM restarts per k.
-        #[arg(long, default_value_t = 5)]
-        n_init: usize,
-        /// Seed of the k-means initialisations.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// Convergence threshold on the mean log-likelihood per sample.
-        #[arg(long, default_value_t = 1e-3)]
-        tol: f64,
-        /// Added to every covariance's diagonal.
-        #[arg(long, default_value_t = 1e-6)]
-        reg_covar: f64,
-        /// Write the chosen model into this library file (RON), replacing it atomically.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Name of the signature in the library.
-        #[arg(long, default_value = "learned")]
-        name: String,
-        /// Print the candidates as JSON.
-        #[arg(long)]
-        json: bool,
-    },
-    /// Conditions a learned model on given values (GMR) and prints the conditional mean and
-    /// covariance of the other columns.
-    Query {
-        /// The library file written by `stam learn fit --out`.
-        model: PathBuf,
-        /// Given values, `column=value` comma-separated.
-        #[arg(long, value_delimiter = ',', required = true)]
-        given: Vec<String>,
-        /// Which signature of the library (default: the only learned one).
-        #[arg(long)]
-        name: Option<String>,
-        /// Print as JSON.
-        #[arg(long)]
-        json: bool,
-    },
-}
-
-fn parse_frame(s: &str) -> Result<stam::learn::Frame, String> {
-    match s {
-        "target" => Ok(stam::learn::Frame::Target),
-        "absolute" => Ok(stam::learn::Frame::Absolute),
-        other => Err(format!("expected 'target' or 'absolute', got '{other}'")),
-    }
 }
 
 /// A failure caused by the user's input: exit code 2.
@@ -200,13 +138,19 @@ macro_rules! say {
 }
 
 mod experiment;
+mod learn;
+mod play;
+mod run;
 
-fn bad(e: impl std::fmt::Display) -> anyhow::Error {
+use learn::LearnCommand;
+use run::run_world;
+
+pub(crate) fn bad(e: impl std::fmt::Display) -> anyhow::Error {
     BadInput(e.to_string()).into()
 }
 
 /// A bad input in a file: the message, then the offending line with a caret under the column.
-fn bad_at(e: stam::formats::FormatError) -> anyhow::Error {
+pub(crate) fn bad_at(e: stam::formats::FormatError) -> anyhow::Error {
     let mut msg = e.to_string();
     if e.line > 0
         && let Ok(text) = std::fs::read_to_string(&e.file)
@@ -268,7 +212,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             Ok(if report.matched == report.problems { ExitCode::SUCCESS } else { ExitCode::from(1) })
         }
-        Command::Learn { command } => learn(command),
+        Command::Learn { command } => learn::learn(command),
+        Command::Play(args) => play::play(args),
         Command::Experiment { command } => experiment::run(command),
         Command::Check { world } => {
             let w = stam::world::load(&world).map_err(bad_at)?;
@@ -331,326 +276,6 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     o.y
                 )?;
                 say!("free {}   occupied {}   unknown {}", c.free, c.occupied, c.unknown)?;
-            }
-            Ok(ExitCode::SUCCESS)
-        }
-    }
-}
-
-/// One task on one space, as reported.
-fn report(
-    w: &stam::world::World,
-    index: usize,
-    task: &stam::state::Task,
-) -> Result<(serde_json::Value, stam::pipeline::Outcome)> {
-    let t0 = std::time::Instant::now();
-    let out = w.tick(index, task)?;
-    let ms = t0.elapsed().as_secs_f64() * 1e3;
-    let (name, built, _) = &w.spaces[index];
-    let space = built.space();
-    let affordances: Vec<serde_json::Value> = out
-        .layers
-        .iter()
-        .map(|(n, m)| {
-            let s = m.summary();
-            serde_json::json!({ "name": n, "min": s.min, "max": s.max, "mean": s.mean })
-        })
-        .chain(std::iter::once({
-            let s = out.composed.summary();
-            serde_json::json!({ "name": "composed", "min": s.min, "max": s.max, "mean": s.mean })
-        }))
-        .collect();
-    let target = w.state.entity(&task.target).map(|e| e.pose.position());
-    let goal = match &out.goal {
-        Ok(g) => serde_json::json!({
-            "x": g.pose.x, "y": g.pose.y, "heading": g.pose.heading, "area": g.area,
-            "gain": g.gain, "likelihood": g.likelihood, "admissible": g.admissible,
-            "distance_to_target": target.map(|t| t.dist(g.pose.position())),
-        }),
-        Err(why) => serde_json::json!({ "none": why.to_string() }),
-    };
-    let path = out.path.as_ref().map(
-        |p| serde_json::json!({ "length": p.length, "mean_gain": p.mean_gain(&out.gain), "areas": p.areas }),
-    );
-    let v = serde_json::json!({
-        "space": name, "kind": space.kind(), "areas": space.len(),
-        "task": { "kind": format!("{:?}", task.kind), "target": task.target },
-        "goal": goal, "path": path, "affordances": affordances, "ms": ms,
-    });
-    Ok((v, out))
-}
-
-fn run_world(
-    path: &std::path::Path,
-    out_dir: Option<&std::path::Path>,
-    json: bool,
-    all_spaces: bool,
-) -> Result<ExitCode> {
-    let w = stam::world::load(path).map_err(bad_at)?;
-    let indices: Vec<usize> = if all_spaces { (0..w.spaces.len()).collect() } else { vec![0] };
-    let mut reports = Vec::new();
-    for task in &w.tasks {
-        let mut outcomes = Vec::new();
-        for &i in &indices {
-            let (v, outcome) = report(&w, i, task)?;
-            if let Some(dir) = out_dir {
-                std::fs::create_dir_all(dir)?;
-                let (space_name, built, cost) = &w.spaces[i];
-                let stem = format!("{}-{}-{}", w.name, task.target, space_name);
-                let goal = outcome.goal.as_ref().ok().map(|g| g.pose);
-                let path_areas = outcome.path.as_ref().map(|p| p.areas.clone()).unwrap_or_default();
-                let overlay = stam::render::Overlay {
-                    state: Some(&w.state),
-                    robot: Some(w.robot),
-                    goal,
-                    path: &path_areas,
-                };
-                let mut maps: Vec<(String, Vec<f32>)> = Vec::new();
-                if !all_spaces {
-                    maps.extend(outcome.layers.iter().map(|(n, m)| (n.clone(), m.to_vec())));
-                    maps.push(("cost".into(), cost.to_vec()));
-                }
-                maps.push(("composed".into(), outcome.composed.to_vec()));
-                maps.push(("gain".into(), outcome.gain.to_vec()));
-                for (n, values) in &maps {
-                    let title = format!("{} — {n} ({}, {})", w.name, space_name, built.space().kind());
-                    stam::render::draw_map(
-                        &dir.join(format!("{stem}-{n}.png")),
-                        &title,
-                        built,
-                        values,
-                        Some(cost),
-                        &overlay,
-                    )?;
-                    if let stam::world::Built::Grid(grid) = built {
-                        stam::formats::rosmap::write(&dir.join(format!("{stem}-{n}.yaml")), grid, values)?;
-                    }
-                }
-            }
-            reports.push(v);
-            outcomes.push(outcome);
-        }
-        if let (Some(dir), true) = (out_dir, all_spaces) {
-            // One picture with the composed A_E of every space side by side.
-            let titles: Vec<String> = w
-                .spaces
-                .iter()
-                .map(|(n, b, _)| {
-                    format!("{} — A_E on {n} ({}, {} areas)", w.name, b.space().kind(), b.space().len())
-                })
-                .collect();
-            let paths: Vec<Vec<usize>> = outcomes
-                .iter()
-                .map(|o| o.path.as_ref().map(|p| p.areas.clone()).unwrap_or_default())
-                .collect();
-            let overlays: Vec<stam::render::Overlay> = outcomes
-                .iter()
-                .zip(&paths)
-                .map(|(o, p)| stam::render::Overlay {
-                    state: Some(&w.state),
-                    robot: Some(w.robot),
-                    goal: o.goal.as_ref().ok().map(|g| g.pose),
-                    path: p,
-                })
-                .collect();
-            let panels: Vec<stam::render::Panel> = w
-                .spaces
-                .iter()
-                .zip(&outcomes)
-                .zip(&titles)
-                .zip(&overlays)
-                .map(|((((_, built, cost), o), title), overlay)| stam::render::Panel {
-                    title,
-                    built,
-                    values: &o.composed,
-                    cost: Some(cost),
-                    overlay,
-                })
-                .collect();
-            stam::render::draw_panels(&dir.join(format!("{}-{}-compare.png", w.name, task.target)), &panels)?;
-        }
-    }
-    if json {
-        let first = &reports[0];
-        let v = serde_json::json!({ "world": w.name, "goal": first["goal"], "path": first["path"], "affordances": first["affordances"], "runs": reports });
-        say!("{}", serde_json::to_string_pretty(&v)?)?;
-    } else {
-        say!("world '{}' ({})", w.name, path.display())?;
-        say!(
-            "{:<10} {:<12} {:>7} {:>18} {:>10} {:>10} {:>10} {:>9}",
-            "space",
-            "kind",
-            "areas",
-            "goal (x, y, θ)",
-            "to target",
-            "path (m)",
-            "mean gain",
-            "ms"
-        )?;
-        for r in &reports {
-            let g = &r["goal"];
-            let goal = if g["none"].is_string() {
-                format!("none: {}", g["none"].as_str().unwrap_or_default())
-            } else {
-                format!(
-                    "({:.2}, {:.2}, {:.2})",
-                    g["x"].as_f64().unwrap_or(f64::NAN),
-                    g["y"].as_f64().unwrap_or(f64::NAN),
-                    g["heading"].as_f64().unwrap_or(f64::NAN)
-                )
-            };
-            let num = |v: &serde_json::Value| v.as_f64().map_or("-".to_string(), |x| format!("{x:.2}"));
-            say!(
-                "{:<10} {:<12} {:>7} {:>18} {:>10} {:>10} {:>10} {:>9.2}",
-                r["space"].as_str().unwrap_or_default(),
-                r["kind"].as_str().unwrap_or_default(),
-                r["areas"].as_u64().unwrap_or(0),
-                goal,
-                num(&g["distance_to_target"]),
-                num(&r["path"]["length"]),
-                num(&r["path"]["mean_gain"]),
-                r["ms"].as_f64().unwrap_or(0.0)
-            )?;
-        }
-        if let Some(dir) = out_dir {
-            say!(
-                "pictures written to {} (PNG; grids also as map_server YAML + PGM, white = 1)",
-                dir.display()
-            )?;
-        }
-    }
-    Ok(ExitCode::SUCCESS)
-}
-
-fn learn(command: LearnCommand) -> Result<ExitCode> {
-    use stam::affordance::Learned;
-    use stam::learn::{FitOptions, demo_features, feature_names, read_csv, select_by_bic};
-    use stam::library::{Library, Signature};
-    match command {
-        LearnCommand::Fit { data, columns, frame, k_max, n_init, seed, tol, reg_covar, out, name, json } => {
-            let file = data.display().to_string();
-            let table = read_csv(&data).map_err(bad)?;
-            let (x, names) = match (frame, columns) {
-                (Some(_), Some(_)) => return Err(bad("--frame and --columns do not go together")),
-                (Some(f), None) => (demo_features(&table, f, &file).map_err(bad)?, feature_names(f)),
-                (None, Some(c)) => (table.select(&c, &file).map_err(bad)?.values, c),
-                (None, None) => (table.values.clone(), table.columns.clone()),
-            };
-            let opts = FitOptions { n_init, seed, tol, reg_covar, ..FitOptions::new(1) };
-            let t0 = std::time::Instant::now();
-            let sel = select_by_bic(&x, names.len(), k_max, &opts).map_err(bad)?;
-            let secs = t0.elapsed().as_secs_f64();
-            if json {
-                let v = serde_json::json!({
-                    "file": file, "samples": x.len() / names.len(), "columns": names,
-                    "candidates": sel.candidates, "chosen_k": sel.chosen_k, "seconds": secs,
-                });
-                say!("{}", serde_json::to_string_pretty(&v)?)?;
-            } else {
-                say!(
-                    "{file}: {} samples of {} ({}), {:.2} s",
-                    x.len() / names.len(),
-                    names.len(),
-                    names.join(", "),
-                    secs
-                )?;
-                say!(
-                    "{:>3} {:>14} {:>14} {:>12} {:>6} {:>10}",
-                    "k",
-                    "BIC",
-                    "AIC",
-                    "mean ln L",
-                    "iter",
-                    "converged"
-                )?;
-                for c in &sel.candidates {
-                    let mark = if c.k == sel.chosen_k { " ← BIC" } else { "" };
-                    say!(
-                        "{:>3} {:>14.3} {:>14.3} {:>12.5} {:>6} {:>10}{mark}",
-                        c.k,
-                        c.bic,
-                        c.aic,
-                        c.mean_log_likelihood,
-                        c.iterations,
-                        c.converged
-                    )?;
-                }
-            }
-            if let Some(path) = out {
-                let mut lib =
-                    if path.exists() { Library::load(&path).map_err(bad)? } else { Library::default() };
-                lib.insert(name, Signature::Learned(Learned { frame, columns: names, model: sel.model }));
-                lib.save(&path)?;
-                if !json {
-                    say!("wrote {}", path.display())?;
-                }
-            }
-            Ok(ExitCode::SUCCESS)
-        }
-        LearnCommand::Query { model, given, name, json } => {
-            let lib = Library::load(&model).map_err(bad)?;
-            let learned: Vec<(&String, &Learned)> = lib
-                .signatures
-                .iter()
-                .filter_map(|(n, s)| match s {
-                    Signature::Learned(l) if name.as_ref().is_none_or(|want| want == n) => Some((n, l)),
-                    _ => None,
-                })
-                .collect();
-            let (sig, l) = match learned.as_slice() {
-                [one] => *one,
-                [] => {
-                    return Err(bad(format!(
-                        "{}: no learned signature{}",
-                        model.display(),
-                        name.map(|n| format!(" named '{n}'")).unwrap_or_default()
-                    )));
-                }
-                _ => {
-                    return Err(bad(format!(
-                        "{}: several learned signatures; choose one with --name",
-                        model.display()
-                    )));
-                }
-            };
-            let mut idx = Vec::new();
-            let mut vals = Vec::new();
-            for g in &given {
-                let (col, v) =
-                    g.split_once('=').ok_or_else(|| bad(format!("--given '{g}': expected column=value")))?;
-                let i = l.columns.iter().position(|c| c == col.trim()).ok_or_else(|| {
-                    bad(format!(
-                        "--given '{g}': no column '{col}' in '{sig}' (it has: {})",
-                        l.columns.join(", ")
-                    ))
-                })?;
-                let v: f64 = v
-                    .trim()
-                    .parse()
-                    .ok()
-                    .filter(|v: &f64| v.is_finite())
-                    .ok_or_else(|| bad(format!("--given '{g}': '{v}' is not a finite number")))?;
-                idx.push(i);
-                vals.push(v);
-            }
-            let cond = l.model.condition(&idx, &vals).map_err(bad)?;
-            let out_cols: Vec<&String> =
-                (0..l.columns.len()).filter(|i| !idx.contains(i)).map(|i| &l.columns[i]).collect();
-            let (mean, cov) = (cond.mean(), cond.covariance());
-            if json {
-                let v = serde_json::json!({ "signature": sig, "columns": out_cols, "mean": mean, "covariance": cov, "components": cond.k() });
-                say!("{}", serde_json::to_string_pretty(&v)?)?;
-            } else {
-                let m = out_cols.len();
-                say!(
-                    "{sig}: conditional of {} given {}",
-                    out_cols.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", "),
-                    given.join(", ")
-                )?;
-                for (r, c) in out_cols.iter().enumerate() {
-                    let row: Vec<String> = (0..m).map(|s| format!("{:>11.5}", cov[r * m + s])).collect();
-                    say!("  {c:>16}  mean {:>11.5}   cov {}", mean[r], row.join(" "))?;
-                }
             }
             Ok(ExitCode::SUCCESS)
         }

@@ -1,0 +1,198 @@
+//! `stam play`: the live loop over a world's timeline.
+
+use crate::{bad, bad_at};
+use anyhow::Result;
+use clap::Args;
+use stam::live::{Drive, Live, LiveParams, RobotMode, Tick};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Options of `stam play`.
+#[derive(Args)]
+pub struct PlayArgs {
+    /// The world (RON).
+    world: PathBuf,
+    /// First tick's time, seconds (default: the world's `time`).
+    #[arg(long)]
+    from: Option<f64>,
+    /// Last tick's time, seconds (default: the end of the last track or task window, else
+    /// 10 s after --from).
+    #[arg(long)]
+    to: Option<f64>,
+    /// Ticks per second.
+    #[arg(long, default_value_t = 10.0)]
+    rate: f64,
+    /// `drive`: the robot drives along its path; `fixed`: it stays where it starts.
+    #[arg(long, default_value = "drive", value_parser = ["drive", "fixed"])]
+    robot: String,
+    /// Cruise speed of a driving robot, m/s.
+    #[arg(long, default_value_t = 0.5)]
+    speed: f64,
+    /// δ: a new goal replaces the current one only when its gain is higher by more than this.
+    #[arg(long, default_value_t = 0.05)]
+    margin: f32,
+    /// Recompute every map at every tick (same results, for comparison).
+    #[arg(long)]
+    full: bool,
+    /// Write an animated GIF of A_E over time and a PNG timeline of tick times and goal
+    /// switches here.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// One JSON line per tick on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+/// One tick as a JSON line.
+fn line(tick: &Tick, areas: usize) -> serde_json::Value {
+    let goal = match &tick.goal {
+        Ok(g) => serde_json::json!({ "x": g.pose.x, "y": g.pose.y, "heading": g.pose.heading }),
+        Err(_) => serde_json::Value::Null,
+    };
+    serde_json::json!({
+        "t": tick.t,
+        "task": tick.task.as_ref().map(|t| serde_json::json!({ "kind": format!("{:?}", t.kind), "target": t.target })),
+        "goal": goal,
+        "reason": tick.goal.as_ref().err().map(|e| e.to_string()),
+        "goal_changed": tick.goal_changed,
+        "path_length": tick.path.as_ref().map(|p| p.length),
+        "replanned": tick.replanned,
+        "areas_evaluated": tick.stats.evaluated,
+        "areas_recomposed": tick.stats.recomposed,
+        "areas": areas,
+        "ms": tick.times.total,
+        "stages_ms": { "maps": tick.times.maps, "select": tick.times.select, "plan": tick.times.plan },
+    })
+}
+
+/// Runs `stam play`.
+pub fn play(a: PlayArgs) -> Result<ExitCode> {
+    let w = stam::world::load(&a.world).map_err(bad_at)?;
+    if !(a.rate.is_finite() && a.rate > 0.0) {
+        return Err(bad(format!("--rate must be a finite number of ticks per second > 0, got {}", a.rate)));
+    }
+    let from = a.from.unwrap_or(w.time);
+    let end = w.timeline.span().map(|(_, b)| b).filter(|&b| b > from).unwrap_or(from + 10.0);
+    let to = a.to.unwrap_or(end);
+    if !(from.is_finite() && to.is_finite()) {
+        return Err(bad(format!("--from and --to must be finite, got {from} and {to}")));
+    }
+    if to < from {
+        return Err(bad(format!("--to ({to}) comes before --from ({from})")));
+    }
+    let drive = Drive { speed: a.speed, ..Drive::default() };
+    drive.validate().map_err(bad)?;
+    let mode = if a.robot == "fixed" { RobotMode::Fixed } else { RobotMode::Drive(drive) };
+    let params = LiveParams { switch_margin: a.margin, full: a.full, ..LiveParams::default() };
+    params.validate().map_err(bad)?;
+    let (space_name, built, cost) = &w.spaces[0];
+    let space = built.space();
+    let mut live = Live::new(space, cost, w.config.clone(), params).map_err(bad)?;
+    let dt = 1.0 / a.rate;
+    let ticks = ((to - from) * a.rate + 1e-9).floor() as usize + 1;
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir)?;
+    }
+    let stem = a.out.as_ref().map(|d| d.join(format!("{}-play", w.name)));
+    let mut anim = match &stem {
+        Some(s) => Some(stam::render::Animation::create(
+            &s.with_extension("gif"),
+            built,
+            (1000.0 * dt * frame_every(ticks) as f64) as u32,
+        )?),
+        None => None,
+    };
+    let every = frame_every(ticks);
+    let bar = indicatif::ProgressBar::new(ticks as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} ticks, {elapsed} ({eta} left)")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    if a.json {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+    }
+    let mut robot = w.robot;
+    let (mut switches, mut times) = (0usize, Vec::with_capacity(ticks));
+    let mut summary = (0.0f64, 0usize);
+    for k in 0..ticks {
+        let t = from + k as f64 * dt;
+        let state = w.timeline.at(t).map_err(bad)?;
+        let tick = live.tick(&state, robot)?;
+        switches += usize::from(tick.goal_changed && k > 0);
+        times.push((t, tick.times.total, switches as f64));
+        summary.0 += tick.times.total;
+        summary.1 += usize::from(tick.goal.is_ok());
+        if a.json {
+            say!("{}", line(&tick, space.len()))?;
+        }
+        if let Some(anim) = anim.as_mut()
+            && k % every == 0
+        {
+            let path: Vec<usize> = tick.path.as_ref().map(|p| p.areas.clone()).unwrap_or_default();
+            let overlay = stam::render::Overlay {
+                state: Some(&state),
+                robot: Some(robot),
+                goal: tick.goal.as_ref().ok().map(|g| g.pose),
+                path: &path,
+            };
+            let title = format!("{} — A_E at t = {t:.1} s ({space_name})", w.name);
+            let panel = stam::render::Panel {
+                title: &title,
+                built,
+                values: live.maps().composed(),
+                cost: Some(cost),
+                overlay: &overlay,
+            };
+            anim.frame(&panel)?;
+        }
+        if let (RobotMode::Drive(d), Some(p), Ok(g)) = (mode, &tick.path, &tick.goal) {
+            robot = d.advance(space, p, robot, g.pose.heading, dt);
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    if let Some(anim) = anim {
+        anim.finish()?;
+    }
+    if let Some(s) = &stem {
+        let chart = |title: &str, y: &str, pts: Vec<(f64, f64, f64)>| stam::render::Chart {
+            title: title.into(),
+            x_label: "t (s)".into(),
+            y_label: y.into(),
+            series: vec![stam::render::Series { label: title.into(), points: pts }],
+        };
+        stam::render::draw_charts(
+            &s.with_extension("timeline.png"),
+            &[
+                chart("tick time", "ms", times.iter().map(|&(t, ms, _)| (t, ms, 0.0)).collect()),
+                chart(
+                    "goal switches",
+                    "switches so far",
+                    times.iter().map(|&(t, _, n)| (t, n, 0.0)).collect(),
+                ),
+            ],
+        )?;
+    }
+    if !a.json {
+        say!(
+            "{}: {ticks} ticks from t = {from} to {to} s at {} Hz on '{space_name}': a goal in {}, {switches} goal switches, mean tick {:.2} ms",
+            a.world.display(),
+            a.rate,
+            summary.1,
+            summary.0 / ticks as f64
+        )?;
+        if let Some(s) = &stem {
+            say!(
+                "wrote {} and {}",
+                s.with_extension("gif").display(),
+                s.with_extension("timeline.png").display()
+            )?;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Draw every k-th tick, for at most about 150 frames.
+fn frame_every(ticks: usize) -> usize {
+    ticks.div_ceil(150).max(1)
+}

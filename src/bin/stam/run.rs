@@ -1,0 +1,194 @@
+//! `stam run` and `stam compare`: one tick of every task, on one space or all of them.
+
+use crate::{bad, bad_at};
+use anyhow::Result;
+use std::process::ExitCode;
+
+/// One task on one space, as reported.
+fn report(
+    w: &stam::world::World,
+    index: usize,
+    task: &stam::state::Task,
+) -> Result<(serde_json::Value, stam::pipeline::Outcome)> {
+    let t0 = std::time::Instant::now();
+    let out = w.tick(index, task)?;
+    let ms = t0.elapsed().as_secs_f64() * 1e3;
+    let (name, built, _) = &w.spaces[index];
+    let space = built.space();
+    let affordances: Vec<serde_json::Value> = out
+        .layers
+        .iter()
+        .map(|(n, m)| {
+            let s = m.summary();
+            serde_json::json!({ "name": n, "min": s.min, "max": s.max, "mean": s.mean })
+        })
+        .chain(std::iter::once({
+            let s = out.composed.summary();
+            serde_json::json!({ "name": "composed", "min": s.min, "max": s.max, "mean": s.mean })
+        }))
+        .collect();
+    let target = w.state.entity(&task.target).map(|e| e.pose.position());
+    let goal = match &out.goal {
+        Ok(g) => serde_json::json!({
+            "x": g.pose.x, "y": g.pose.y, "heading": g.pose.heading, "area": g.area,
+            "gain": g.gain, "likelihood": g.likelihood, "admissible": g.admissible,
+            "distance_to_target": target.map(|t| t.dist(g.pose.position())),
+        }),
+        Err(why) => serde_json::json!({ "none": why.to_string() }),
+    };
+    let path = out.path.as_ref().map(
+        |p| serde_json::json!({ "length": p.length, "mean_gain": p.mean_gain(&out.gain), "areas": p.areas }),
+    );
+    let v = serde_json::json!({
+        "space": name, "kind": space.kind(), "areas": space.len(),
+        "task": { "kind": format!("{:?}", task.kind), "target": task.target },
+        "goal": goal, "path": path, "affordances": affordances, "ms": ms,
+    });
+    Ok((v, out))
+}
+
+pub fn run_world(
+    path: &std::path::Path,
+    out_dir: Option<&std::path::Path>,
+    json: bool,
+    all_spaces: bool,
+) -> Result<ExitCode> {
+    let w = stam::world::load(path).map_err(bad_at)?;
+    let indices: Vec<usize> = if all_spaces { (0..w.spaces.len()).collect() } else { vec![0] };
+    let mut reports = Vec::new();
+    let active = w.state.tasks().to_vec();
+    if active.is_empty() {
+        return Err(bad(format!("no task is active at t = {} s (the world's `time`)", w.time)));
+    }
+    for task in &active {
+        let mut outcomes = Vec::new();
+        for &i in &indices {
+            let (v, outcome) = report(&w, i, task)?;
+            if let Some(dir) = out_dir {
+                std::fs::create_dir_all(dir)?;
+                let (space_name, built, cost) = &w.spaces[i];
+                let stem = format!("{}-{}-{}", w.name, task.target, space_name);
+                let goal = outcome.goal.as_ref().ok().map(|g| g.pose);
+                let path_areas = outcome.path.as_ref().map(|p| p.areas.clone()).unwrap_or_default();
+                let overlay = stam::render::Overlay {
+                    state: Some(&w.state),
+                    robot: Some(w.robot),
+                    goal,
+                    path: &path_areas,
+                };
+                let mut maps: Vec<(String, Vec<f32>)> = Vec::new();
+                if !all_spaces {
+                    maps.extend(outcome.layers.iter().map(|(n, m)| (n.clone(), m.to_vec())));
+                    maps.push(("cost".into(), cost.to_vec()));
+                }
+                maps.push(("composed".into(), outcome.composed.to_vec()));
+                maps.push(("gain".into(), outcome.gain.to_vec()));
+                for (n, values) in &maps {
+                    let title = format!("{} — {n} ({}, {})", w.name, space_name, built.space().kind());
+                    stam::render::draw_map(
+                        &dir.join(format!("{stem}-{n}.png")),
+                        &title,
+                        built,
+                        values,
+                        Some(cost),
+                        &overlay,
+                    )?;
+                    if let stam::world::Built::Grid(grid) = built {
+                        stam::formats::rosmap::write(&dir.join(format!("{stem}-{n}.yaml")), grid, values)?;
+                    }
+                }
+            }
+            reports.push(v);
+            outcomes.push(outcome);
+        }
+        if let (Some(dir), true) = (out_dir, all_spaces) {
+            // One picture with the composed A_E of every space side by side.
+            let titles: Vec<String> = w
+                .spaces
+                .iter()
+                .map(|(n, b, _)| {
+                    format!("{} — A_E on {n} ({}, {} areas)", w.name, b.space().kind(), b.space().len())
+                })
+                .collect();
+            let paths: Vec<Vec<usize>> = outcomes
+                .iter()
+                .map(|o| o.path.as_ref().map(|p| p.areas.clone()).unwrap_or_default())
+                .collect();
+            let overlays: Vec<stam::render::Overlay> = outcomes
+                .iter()
+                .zip(&paths)
+                .map(|(o, p)| stam::render::Overlay {
+                    state: Some(&w.state),
+                    robot: Some(w.robot),
+                    goal: o.goal.as_ref().ok().map(|g| g.pose),
+                    path: p,
+                })
+                .collect();
+            let panels: Vec<stam::render::Panel> = w
+                .spaces
+                .iter()
+                .zip(&outcomes)
+                .zip(&titles)
+                .zip(&overlays)
+                .map(|((((_, built, cost), o), title), overlay)| stam::render::Panel {
+                    title,
+                    built,
+                    values: &o.composed,
+                    cost: Some(cost),
+                    overlay,
+                })
+                .collect();
+            stam::render::draw_panels(&dir.join(format!("{}-{}-compare.png", w.name, task.target)), &panels)?;
+        }
+    }
+    if json {
+        let first = &reports[0];
+        let v = serde_json::json!({ "world": w.name, "goal": first["goal"], "path": first["path"], "affordances": first["affordances"], "runs": reports });
+        say!("{}", serde_json::to_string_pretty(&v)?)?;
+    } else {
+        say!("world '{}' ({})", w.name, path.display())?;
+        say!(
+            "{:<10} {:<12} {:>7} {:>18} {:>10} {:>10} {:>10} {:>9}",
+            "space",
+            "kind",
+            "areas",
+            "goal (x, y, θ)",
+            "to target",
+            "path (m)",
+            "mean gain",
+            "ms"
+        )?;
+        for r in &reports {
+            let g = &r["goal"];
+            let goal = if g["none"].is_string() {
+                format!("none: {}", g["none"].as_str().unwrap_or_default())
+            } else {
+                format!(
+                    "({:.2}, {:.2}, {:.2})",
+                    g["x"].as_f64().unwrap_or(f64::NAN),
+                    g["y"].as_f64().unwrap_or(f64::NAN),
+                    g["heading"].as_f64().unwrap_or(f64::NAN)
+                )
+            };
+            let num = |v: &serde_json::Value| v.as_f64().map_or("-".to_string(), |x| format!("{x:.2}"));
+            say!(
+                "{:<10} {:<12} {:>7} {:>18} {:>10} {:>10} {:>10} {:>9.2}",
+                r["space"].as_str().unwrap_or_default(),
+                r["kind"].as_str().unwrap_or_default(),
+                r["areas"].as_u64().unwrap_or(0),
+                goal,
+                num(&g["distance_to_target"]),
+                num(&r["path"]["length"]),
+                num(&r["path"]["mean_gain"]),
+                r["ms"].as_f64().unwrap_or(0.0)
+            )?;
+        }
+        if let Some(dir) = out_dir {
+            say!(
+                "pictures written to {} (PNG; grids also as map_server YAML + PGM, white = 1)",
+                dir.display()
+            )?;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
