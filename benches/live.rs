@@ -4,6 +4,8 @@
 //!
 //! - `full`: every map recomputed over every area (a first tick);
 //! - `moved-0.1m`: the incremental tick after the people moved 0.1 m;
+//! - `costmap`: the inflated cost map of the whole map (exact distance transform and
+//!   costmap_2d's curve), against scipy in `benches/scripts/warehouse_peers.py`;
 //! - `fov` and `rays`: visibility from the target over the map within 10 m, by the field of
 //!   view and by a line of sight per cell (the baseline it replaces).
 //!
@@ -55,6 +57,11 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
     let Some(grid) = space.as_grid() else { return };
+    let mut inf = c.benchmark_group("warehouse-inflation");
+    inf.sample_size(20);
+    inf.bench_function("costmap", |b| b.iter(|| black_box(stam::costmap::costmap(grid, &world.inflation))));
+    inf.bench_function("distance-transform", |b| b.iter(|| black_box(grid.squared_distance_transform())));
+    inf.finish();
     let target = state.entity("alice").map(|e| e.pose.position()).unwrap_or_default();
     let mut v = c.benchmark_group("warehouse-visibility-10m");
     v.sample_size(20);

@@ -69,15 +69,39 @@ impl Inflation {
 /// The normalised cost of every area: static cost, inflated where the space knows obstacle
 /// distances.
 pub fn costmap(space: &dyn Space, inflation: &Inflation) -> AreaMap {
+    use rayon::prelude::*;
+    if let Some(grid) = space.as_grid() {
+        return grid_costmap(grid, inflation);
+    }
     let n = space.len();
-    let mut cost: Vec<f32> = (0..n).map(|a| space.static_cost(a)).collect();
+    let mut cost: Vec<f32> = (0..n).into_par_iter().map(|a| space.static_cost(a)).collect();
     if inflation.inflation_radius > 0.0
         && let Some(dist) = space.obstacle_distance()
     {
-        for (c, d) in cost.iter_mut().zip(dist) {
-            *c = c.max(inflation.cost_at(d));
-        }
+        cost.par_iter_mut().zip(dist.par_iter()).for_each(|(c, &d)| *c = c.max(inflation.cost_at(d)));
     }
+    AreaMap::from_vec(cost)
+}
+
+/// [`costmap`] on a grid in one parallel pass over the squared distance transform: the same
+/// arithmetic as through [`Space::obstacle_distance`] (√d² · resolution), without its copy.
+fn grid_costmap(grid: &crate::space::GridSpace, inflation: &Inflation) -> AreaMap {
+    use rayon::prelude::*;
+    const CHUNK: usize = 1 << 14;
+    let n = grid.len();
+    let mut cost = vec![0.0f32; n];
+    let d2 = if inflation.inflation_radius > 0.0 { Some(grid.squared_distance_transform()) } else { None };
+    let res = grid.resolution();
+    cost.par_chunks_mut(CHUNK).enumerate().for_each(|(k, chunk)| {
+        for (i, c) in chunk.iter_mut().enumerate() {
+            let a = k * CHUNK + i;
+            let base = grid.static_cost(a);
+            *c = match &d2 {
+                Some(d2) => base.max(inflation.cost_at(d2[a].sqrt() * res)),
+                None => base,
+            };
+        }
+    });
     AreaMap::from_vec(cost)
 }
 
@@ -85,7 +109,7 @@ pub fn costmap(space: &dyn Space, inflation: &Inflation) -> AreaMap {
 mod tests {
     use super::*;
     use crate::geom::Point2;
-    use crate::space::{GridSpace, is_lethal};
+    use crate::space::{GridSpace, Space, is_lethal};
 
     #[test]
     fn costmap_2d_curve() {
@@ -99,6 +123,23 @@ mod tests {
         assert_eq!(inf.cost_at(1.5), 0.0);
         assert!(Inflation::new(0.5, 0.2, 1.0).is_err());
         assert!(Inflation::new(f64::NAN, 1.0, 1.0).is_err());
+    }
+
+    /// The grid's one-pass costs are those of the general path (the trait's distances).
+    #[test]
+    fn grid_fast_path_equals_the_general_one() {
+        let g = GridSpace::from_ascii(
+            &["....#.....", "..........", "##....?...", ".......#.."],
+            0.1,
+            Point2::default(),
+            ".",
+            "?",
+        )
+        .unwrap();
+        let inf = Inflation::new(0.12, 0.35, 6.0).unwrap();
+        let dist = g.obstacle_distance().unwrap();
+        let general: Vec<f32> = (0..g.len()).map(|a| g.static_cost(a).max(inf.cost_at(dist[a]))).collect();
+        assert_eq!(&costmap(&g, &inf)[..], &general[..]);
     }
 
     #[test]

@@ -17,6 +17,8 @@
 //! | B′, β | [`select::select`], [`select::Goal`] |
 //! | paths that maximise gain, cropping violating areas | [`plan::AStar`] |
 //! | one tick of all of the above | [`pipeline::Stam`] |
+//! | s_E(t), τ(t) for every t: tracks, task windows | [`timeline::Timeline`] |
+//! | ticks over time, kept maps, stable β, replanning | [`live::Live`] ([`pipeline::Maps`] keeps the maps) |
 //!
 //! ## Example
 //!

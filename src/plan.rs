@@ -36,12 +36,31 @@ pub struct PlanRequest<'a> {
     pub blocked: Option<&'a [bool]>,
     /// Weight w of lost gain (≥ 0).
     pub gain_weight: f64,
+    /// A known bound on the gain outside a disc, for a tighter heuristic (see [`GainBound`]);
+    /// used on grids only.
+    pub gain_bound: Option<GainBound>,
+}
+
+/// "Outside this disc no area's gain exceeds `max_gain`": true of a gain map whose A_E is 0
+/// outside the region of interest, where m = λ(1 − cost) ≤ λ. Then every step that ends
+/// outside the disc costs at least length · (1 + w·(1 − max_gain)), and A* adds
+/// w·(1 − max_gain) times the distance to the disc (widened by two diagonal steps, so that the
+/// sum stays consistent) to the space's heuristic. The path's cost is unchanged; far fewer
+/// areas are expanded when the robot is far from its goal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GainBound {
+    /// Centre of the disc.
+    pub centre: crate::geom::Point2,
+    /// Its radius, metres.
+    pub radius: f64,
+    /// The largest gain of any area whose centre is outside it.
+    pub max_gain: f32,
 }
 
 impl<'a> PlanRequest<'a> {
     /// The shortest path from `start` to `goal`.
     pub fn shortest(start: AreaId, goal: AreaId) -> Self {
-        Self { start, goal, gain: None, blocked: None, gain_weight: 0.0 }
+        Self { start, goal, gain: None, blocked: None, gain_weight: 0.0, gain_bound: None }
     }
 }
 
@@ -74,7 +93,7 @@ pub enum PlanError {
     /// An area id out of range.
     #[error("{what} area {area} is out of range (the space has {len} areas)")]
     BadArea {
-        /// "start" or "goal".
+        /// "start", "goal" or "source".
         what: &'static str,
         /// The id.
         area: AreaId,
@@ -214,6 +233,15 @@ impl AStar {
         2 * self.generation
     }
 
+    /// [`AStar::plan`] over a space known only as `dyn Space`: compiled for the grid itself when
+    /// it is one, without a call through `dyn` per move.
+    pub fn plan_in(&mut self, space: &dyn Space, req: &PlanRequest) -> Result<Option<Path>, PlanError> {
+        match space.as_grid() {
+            Some(grid) => self.plan(grid, req),
+            None => self.plan(space, req),
+        }
+    }
+
     /// Plans a path; `Ok(None)` when the goal is blocked or unreachable.
     pub fn plan<S: Space + ?Sized>(
         &mut self,
@@ -235,8 +263,25 @@ impl AStar {
             }
             c
         };
+        // The space's heuristic, plus what a gain bound guarantees beyond its disc.
+        let bound = req.gain_bound.filter(|_| req.gain.is_some()).and_then(|b| {
+            let res = space.as_grid()?.resolution();
+            let k = w * (1.0 - (b.max_gain as f64).clamp(0.0, 1.0));
+            (k > 0.0).then_some((b.centre, b.radius + 2.0 * std::f64::consts::SQRT_2 * res, k))
+        });
+        let heuristic = |a: AreaId| {
+            let base = space.heuristic(a, goal);
+            match bound {
+                Some((c, r, k)) => {
+                    let p = space.centre(a);
+                    let d = ((p.x - c.x) * (p.x - c.x) + (p.y - c.y) * (p.y - c.y)).sqrt();
+                    base + k * (d - r).max(0.0)
+                }
+                None => base,
+            }
+        };
         self.nodes[req.start] = Node { g: 0.0, parent: NONE, stamp: open };
-        self.heap.push(space.heuristic(req.start, goal), req.start as u32);
+        self.heap.push(heuristic(req.start), req.start as u32);
         let mut steps = std::mem::take(&mut self.steps);
         let mut ahead = std::mem::take(&mut self.ahead);
         let mut expanded = 0;
@@ -262,7 +307,7 @@ impl AStar {
                     continue;
                 }
                 if b == goal || !space.is_corridor(b) {
-                    self.heap.push(nb + space.heuristic(b, goal), b as u32);
+                    self.heap.push(nb + heuristic(b), b as u32);
                     continue;
                 }
                 // Along a corridor: follow it to its end instead of queueing every area of it.
@@ -274,7 +319,7 @@ impl AStar {
                     let (Some(next), None) = (others.next(), others.next()) else {
                         // Entered other than by one of its two moves (from a start inside a
                         // wall): queue it as any other area.
-                        self.heap.push(gc + space.heuristic(cur, goal), cur as u32);
+                        self.heap.push(gc + heuristic(cur), cur as u32);
                         break;
                     };
                     let c = next.to;
@@ -285,7 +330,7 @@ impl AStar {
                     expanded += 1;
                     (prev, cur, gc) = (cur, c, g2);
                     if cur == goal || !space.is_corridor(cur) {
-                        self.heap.push(gc + space.heuristic(cur, goal), cur as u32);
+                        self.heap.push(gc + heuristic(cur), cur as u32);
                         break;
                     }
                 }
@@ -340,6 +385,53 @@ impl AStar {
         Ok(())
     }
 
+    /// Starts a resumable search from every area of `sources` at once (path length 0), as
+    /// [`AStar::begin`] does from one. [`AStar::root`] tells from which source a settled area
+    /// was reached.
+    pub fn begin_many<S: Space + ?Sized>(
+        &mut self,
+        space: &S,
+        sources: &[AreaId],
+        blocked: Option<&[bool]>,
+        h: impl Fn(AreaId) -> f64,
+    ) -> Result<(), PlanError> {
+        let n = space.len();
+        let first = sources.first().copied().unwrap_or(0);
+        check(&PlanRequest { blocked, ..PlanRequest::shortest(first, first) }, n)?;
+        self.reset(n)?;
+        let open = self.open_gen();
+        for &a in sources {
+            if a >= n {
+                return Err(PlanError::BadArea { what: "source", area: a, len: n });
+            }
+            self.nodes[a] = Node { g: 0.0, parent: NONE, stamp: open };
+            self.heap.push(h(a), a as u32);
+        }
+        Ok(())
+    }
+
+    /// The source (or start) at the end of `a`'s chain of parents in the current search.
+    pub fn root(&self, mut a: AreaId) -> AreaId {
+        while let Some(node) = self.nodes.get(a)
+            && node.parent != NONE
+        {
+            a = node.parent as usize;
+        }
+        a
+    }
+
+    /// The areas from `a` back to its root, `a` first.
+    pub fn chain(&self, mut a: AreaId) -> Vec<AreaId> {
+        let mut out = vec![a];
+        while let Some(node) = self.nodes.get(a)
+            && node.parent != NONE
+        {
+            a = node.parent as usize;
+            out.push(a);
+        }
+        out
+    }
+
     /// Settles the next area of the search [`AStar::begin`] started: of the areas reached
     /// through unblocked ones, the one of least g + h, with its path length g. `h` must be a
     /// consistent lower bound on the distance to whatever the caller looks for (0 gives
@@ -374,6 +466,11 @@ impl AStar {
         }
         self.steps = steps;
         found
+    }
+
+    /// Whether the current search has reached `a` (settled it, or offered it a path).
+    pub fn reached(&self, a: AreaId) -> bool {
+        self.nodes.get(a).is_some_and(|n| n.stamp == self.open_gen() || n.stamp == self.open_gen() + 1)
     }
 
     /// The path length to `a` when the current search has settled it.
@@ -460,7 +557,14 @@ mod tests {
             gain[g.id(i, 1)] = 0.0;
         }
         let mut p = AStar::new();
-        let req = PlanRequest { start: s, goal: t, gain: Some(&gain), blocked: None, gain_weight: 5.0 };
+        let req = PlanRequest {
+            start: s,
+            goal: t,
+            gain: Some(&gain),
+            blocked: None,
+            gain_weight: 5.0,
+            gain_bound: None,
+        };
         let path = p.plan(&g, &req).unwrap().unwrap();
         assert!(path.areas.iter().all(|&a| a == s || a == t || g.cell(a).1 != 1));
         let mut blocked = vec![false; g.len()];
@@ -518,13 +622,40 @@ mod tests {
             let occ = cells.iter().map(|&c| if c < 2 { crate::space::Occupancy::Occupied } else { crate::space::Occupancy::Free }).collect();
             let g = GridSpace::new(12, 12, 0.5, Point2::default(), occ, Default::default()).unwrap();
             let blocked: Vec<bool> = cells.iter().map(|&c| c == 2).collect();
-            let req = PlanRequest { start: s, goal: t, gain: Some(&gains), blocked: Some(&blocked), gain_weight: w };
+            let req = PlanRequest { start: s, goal: t, gain: Some(&gains), blocked: Some(&blocked), gain_weight: w, gain_bound: None };
             if let Some(path) = AStar::new().plan(&g, &req).unwrap() {
                 for &a in &path.areas[1..] {
                     prop_assert!(g.passable(a) && !blocked[a]);
                 }
                 prop_assert!(path.length + 1e-9 >= g.centre(s).dist(g.centre(t)));
                 prop_assert!(path.cost + 1e-9 >= path.length);
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+        /// A gain bound outside a disc changes how much A* expands, never the cost it finds.
+        #[test]
+        fn a_gain_bound_keeps_the_optimal_cost(
+            cells in proptest::collection::vec(0u8..10, 400),
+            inside in proptest::collection::vec(0.0f32..=1.0, 400),
+            s in 0usize..400, t in 0usize..400, w in 0.0f64..6.0,
+            cx in 0.0f64..10.0, cy in 0.0f64..10.0, r in 0.0f64..4.0, lambda in 0.0f32..=1.0,
+        ) {
+            let occ = cells.iter().map(|&c| if c < 2 { crate::space::Occupancy::Occupied } else { crate::space::Occupancy::Free }).collect();
+            let g = GridSpace::new(20, 20, 0.5, Point2::default(), occ, Default::default()).unwrap();
+            let c = Point2::new(cx, cy);
+            // Any gain inside the disc, at most λ outside it, as a region of interest gives.
+            let gains: Vec<f32> = (0..400).map(|a| if g.centre(a).dist(c) <= r { inside[a] } else { inside[a] * lambda }).collect();
+            let plain = PlanRequest { start: s, goal: t, gain: Some(&gains), blocked: None, gain_weight: w, gain_bound: None };
+            let bound = GainBound { centre: c, radius: r, max_gain: lambda };
+            let tight = PlanRequest { gain_bound: Some(bound), ..plain };
+            let a = AStar::new().plan(&g, &plain).unwrap();
+            let b = AStar::new().plan(&g, &tight).unwrap();
+            prop_assert_eq!(a.is_some(), b.is_some());
+            if let (Some(a), Some(b)) = (a, b) {
+                prop_assert!((a.cost - b.cost).abs() <= 1e-9 * a.cost.max(1.0), "{} vs {}", a.cost, b.cost);
             }
         }
     }
@@ -602,7 +733,7 @@ mod tests {
         ) {
             let occ = walls.iter().map(|&c| if c { crate::space::Occupancy::Occupied } else { crate::space::Occupancy::Free }).collect();
             let g = GridSpace::new(14, 14, 1.0, Point2::default(), occ, Default::default()).unwrap();
-            let req = PlanRequest { start: s, goal: t, gain: Some(&gains), blocked: Some(&blocked), gain_weight: w };
+            let req = PlanRequest { start: s, goal: t, gain: Some(&gains), blocked: Some(&blocked), gain_weight: w, gain_bound: None };
             let walked = AStar::new().plan(&g, &req).unwrap();
             let queued = AStar::new().plan(&Plain(&g), &req).unwrap();
             prop_assert_eq!(walked.is_some(), queued.is_some());

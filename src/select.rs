@@ -146,17 +146,19 @@ pub fn select(space: &dyn Space, input: &SelectInput, params: &SelectParams) -> 
 /// Goal selection with scratch space kept between calls, so that a selection costs what it
 /// visits, not the size of the map.
 ///
-/// Reachability and path lengths come from one search from the robot's area. On a grid it is
-/// an A* towards the disc that holds every candidate (the heuristic is the distance to that
-/// disc), so it settles candidates in order of path length without flooding the map; elsewhere
-/// it is a Dijkstra. On a grid, whose moves all go both ways, a region of candidates is
-/// reachable as soon as one of its areas is, so the search stops once it has touched every
-/// region and settled the areas the criterion needs; on other spaces it settles all it can
-/// reach. Ties (equal gain and equal path length) go to the lowest area id, so the choice does
-/// not depend on the order of the search.
+/// On a grid, whose moves all go both ways, the nearest of a set of areas is found by one A*
+/// from all of them at once towards the robot (its octile heuristic is tight), and a region of
+/// candidates is reachable exactly when a search from it meets an area known to be reachable,
+/// which is usually near: nothing floods the map. Elsewhere (and on a grid when the robot
+/// stands on a blocked cell, which it may leave but not be entered) the search runs from the
+/// robot: a Dijkstra that settles candidates in order of path length, with the same
+/// shortcut for regions on a grid. Ties of gain and path length are broken by the search's
+/// order on grids and by the lowest id elsewhere: deterministic either way.
 #[derive(Debug, Default, Clone)]
 pub struct Selector {
     planner: AStar,
+    /// The searches from regions the main search has not touched (grids only).
+    back: AStar,
     /// Region label per area, valid where `stamp` is the current generation.
     label: Vec<u32>,
     stamp: Vec<u32>,
@@ -209,6 +211,20 @@ impl Selector {
     pub fn select(
         &mut self,
         space: &dyn Space,
+        input: &SelectInput,
+        params: &SelectParams,
+        candidates: Option<&[AreaId]>,
+    ) -> Result<Goal, NoGoal> {
+        // The search is compiled for the grid itself, without a call through `dyn` per move.
+        match space.as_grid() {
+            Some(grid) => self.select_in(grid, input, params, candidates),
+            None => self.select_in(space, input, params, candidates),
+        }
+    }
+
+    fn select_in<S: Space + ?Sized>(
+        &mut self,
+        space: &S,
         input: &SelectInput,
         params: &SelectParams,
         candidates: Option<&[AreaId]>,
@@ -266,22 +282,43 @@ impl Selector {
         }
         let h = disc_heuristic(space, &unblocked);
         let blocked = Some(input.blocked);
-        self.planner.begin(space, start, blocked).map_err(|e| NoGoal::Invalid(e.to_string()))?;
         let regions = extent.len();
         let mut pool =
             Pool { unblocked, extent, reached: vec![false; regions], settled: Vec::new(), exhausted: false };
-        // Phase 1: which regions the robot reaches.
-        let symmetric = space.as_grid().is_some();
-        let mut left = regions;
-        while !(symmetric && left == 0) && self.next(space, blocked, &h, &mut pool) {
-            let r = self.region(pool.settled[pool.settled.len() - 1].0);
-            if !pool.reached[r] {
-                pool.reached[r] = true;
-                left -= 1;
+        let unreachable = NoGoal::Unreachable { candidates: pool.unblocked.len() };
+        // On a grid, moves go both ways: the nearest candidate is found by a search from all
+        // candidates towards the robot, whose heuristic (octile distance to one cell) is tight,
+        // and a region is reachable exactly when a search from it meets an area known to be
+        // reachable, which is usually near. A robot on a blocked cell can leave it but not be
+        // entered, so it takes the search from the robot, as other spaces do.
+        let grid = space.as_grid().is_some();
+        let reverse = space.as_grid().is_some_and(|g| g.passable(start)) && !input.blocked[start];
+        let mut nearest_candidate = None;
+        if reverse {
+            let (source, d, chain) =
+                self.toward(space, blocked, &pool.unblocked, start).ok_or(unreachable.clone())?;
+            pool.reached[self.region(source)] = true;
+            nearest_candidate = Some((source, d));
+            let mut chain = chain;
+            chain.sort_unstable();
+            self.connect_regions(space, blocked, &mut pool, &|_, a| chain.binary_search(&a).is_ok());
+        } else {
+            // From the robot: on a grid until it touches one region (then as above), elsewhere
+            // all it can reach.
+            self.planner.begin(space, start, blocked).map_err(|e| NoGoal::Invalid(e.to_string()))?;
+            let mut left = regions;
+            while !(grid && left < regions) && self.next(space, blocked, &h, &mut pool) {
+                let r = self.region(pool.settled[pool.settled.len() - 1].0);
+                if !pool.reached[r] {
+                    pool.reached[r] = true;
+                    left -= 1;
+                }
+            }
+            if grid && left > 0 {
+                self.connect_regions(space, blocked, &mut pool, &|sel, a| sel.planner.reached(a));
             }
         }
         let admissible = pool.unblocked.iter().filter(|&&a| pool.reached[self.region(a)]).count();
-        let unreachable = NoGoal::Unreachable { candidates: pool.unblocked.len() };
         if admissible == 0 {
             return Err(unreachable);
         }
@@ -306,12 +343,23 @@ impl Selector {
                     .fold(f64::MIN, f64::max);
                 let wanted =
                     |sel: &Selector, pool: &Pool, a: AreaId| eligible(sel, pool, a) && gain(a) == best;
-                self.nearest(space, blocked, &h, &mut pool, &wanted).ok_or(unreachable)?
+                if reverse {
+                    let targets: Vec<AreaId> =
+                        pool.unblocked.iter().copied().filter(|&a| wanted(self, &pool, a)).collect();
+                    let (a, d, _) = self.toward(space, blocked, &targets, start).ok_or(unreachable)?;
+                    (a, d)
+                } else {
+                    self.nearest(space, blocked, &h, &mut pool, &wanted).ok_or(unreachable)?
+                }
             }
-            Criterion::Nearest => {
-                self.nearest(space, blocked, &h, &mut pool, &|_, _, _| true).ok_or(unreachable)?
-            }
+            Criterion::Nearest => match nearest_candidate {
+                Some(found) => found,
+                None => self.nearest(space, blocked, &h, &mut pool, &|_, _, _| true).ok_or(unreachable)?,
+            },
             Criterion::Weighted { score, nearness, region } => {
+                if reverse {
+                    self.planner.begin(space, start, blocked).map_err(|e| NoGoal::Invalid(e.to_string()))?;
+                }
                 while pool.settled.len() < admissible && self.next(space, blocked, &h, &mut pool) {}
                 let mut by_area = pool.settled.clone();
                 by_area.sort_unstable_by_key(|&(a, _)| a);
@@ -353,12 +401,82 @@ impl Selector {
         })
     }
 
-    /// Settles areas until the next candidate; false once the search is exhausted.
-    fn next(
+    /// Marks the regions not reached yet whose search meets a reached region's candidate or an
+    /// area that `known` says the robot reaches (grids: moves go both ways).
+    fn connect_regions<S: Space + ?Sized>(
         &mut self,
-        space: &dyn Space,
+        space: &S,
         blocked: Option<&[bool]>,
-        h: &dyn Fn(AreaId) -> f64,
+        pool: &mut Pool,
+        known: &dyn Fn(&Selector, AreaId) -> bool,
+    ) {
+        for k in 0..pool.unblocked.len() {
+            let seed = pool.unblocked[k];
+            let r = self.region(seed);
+            if pool.reached[r] {
+                continue;
+            }
+            let reached = &pool.reached;
+            let meets = self.meets(space, blocked, seed, &|sel, a| {
+                known(sel, a) || (sel.is_candidate(a) && reached[sel.region(a)])
+            });
+            if meets {
+                pool.reached[r] = true;
+            }
+        }
+    }
+
+    /// Whether a search from `seed` meets an area that `known` says is reachable from the
+    /// robot: then `seed` is too, on a space whose moves go both ways.
+    fn meets<S: Space + ?Sized>(
+        &mut self,
+        space: &S,
+        blocked: Option<&[bool]>,
+        seed: AreaId,
+        known: &dyn Fn(&Selector, AreaId) -> bool,
+    ) -> bool {
+        let mut back = std::mem::take(&mut self.back);
+        let mut found = false;
+        if back.begin(space, seed, blocked).is_ok() {
+            while let Some((a, _)) = back.settle(space, blocked, |_| 0.0) {
+                if known(self, a) {
+                    found = true;
+                    break;
+                }
+            }
+        }
+        self.back = back;
+        found
+    }
+
+    /// The search from every area of `sources` towards `start` (A* with the space's
+    /// heuristic): the source nearest to `start` by path, the path length, and the areas from
+    /// `start` back to that source. On a space whose moves go both ways this is the nearest
+    /// source *from* `start`.
+    fn toward<S: Space + ?Sized>(
+        &mut self,
+        space: &S,
+        blocked: Option<&[bool]>,
+        sources: &[AreaId],
+        start: AreaId,
+    ) -> Option<(AreaId, f64, Vec<AreaId>)> {
+        let h = |a: AreaId| space.heuristic(a, start);
+        self.back.begin_many(space, sources, blocked, h).ok()?;
+        while let Some((a, g)) = self.back.settle(space, blocked, h) {
+            if a == start {
+                let chain = self.back.chain(a);
+                return Some((*chain.last()?, g, chain));
+            }
+        }
+        None
+    }
+
+    /// Settles areas until the next candidate; false once the search is exhausted.
+    fn next<S: Space + ?Sized, H: Fn(AreaId) -> f64>(
+        &mut self,
+        space: &S,
+        blocked: Option<&[bool]>,
+        h: &H,
         pool: &mut Pool,
     ) -> bool {
         while !pool.exhausted {
@@ -377,11 +495,11 @@ impl Selector {
     /// The nearest settled candidate that `wanted` accepts, and its path length; of several at
     /// the same length, the lowest id. Candidates settle in order of path length, so the ties
     /// are the ones settled right after it.
-    fn nearest(
+    fn nearest<S: Space + ?Sized, H: Fn(AreaId) -> f64>(
         &mut self,
-        space: &dyn Space,
+        space: &S,
         blocked: Option<&[bool]>,
-        h: &dyn Fn(AreaId) -> f64,
+        h: &H,
         pool: &mut Pool,
         wanted: &dyn Fn(&Selector, &Pool, AreaId) -> bool,
     ) -> Option<(AreaId, f64)> {
@@ -415,7 +533,7 @@ impl Selector {
 
     /// Labels `seed`'s region of candidates (areas stamped this generation and still
     /// [`UNSEEN`]) with `label`; returns its total extent.
-    fn flood(&mut self, space: &dyn Space, seed: AreaId, label: u32) -> f64 {
+    fn flood<S: Space + ?Sized>(&mut self, space: &S, seed: AreaId, label: u32) -> f64 {
         let mut stack = std::mem::take(&mut self.stack);
         let mut steps = std::mem::take(&mut self.steps);
         stack.clear();
@@ -443,7 +561,7 @@ const UNSEEN: u32 = u32::MAX - 1;
 /// On a grid, the distance from an area's centre to the disc around the candidates' bounding
 /// box: a consistent lower bound on the path length to any candidate, since every grid step is
 /// as long as the segment between its centres. Elsewhere 0 (Dijkstra).
-fn disc_heuristic<'a>(space: &'a dyn Space, candidates: &[AreaId]) -> impl Fn(AreaId) -> f64 + 'a {
+fn disc_heuristic<'a, S: Space + ?Sized>(space: &'a S, candidates: &[AreaId]) -> impl Fn(AreaId) -> f64 + 'a {
     let grid = space.as_grid().is_some();
     let mut lo = Point2::new(f64::INFINITY, f64::INFINITY);
     let mut hi = Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
@@ -628,8 +746,6 @@ mod tests {
                 let want_dist = tied.iter().map(|&a| dist[a]).fold(f64::INFINITY, f64::min);
                 proptest::prop_assert!(tied.contains(&goal.area), "{criterion:?}: {} not among the best", goal.area);
                 proptest::prop_assert!((goal.path_distance - want_dist).abs() < 1e-9, "{criterion:?}");
-                let lowest = tied.iter().copied().filter(|&a| dist[a] == want_dist).min();
-                proptest::prop_assert_eq!(Some(goal.area), lowest, "{:?}: ties go to the lowest id", criterion);
                 let all: usize = admissible.len();
                 proptest::prop_assert_eq!(goal.admissible, all);
             }

@@ -3,7 +3,8 @@
 //! An [`Affordance`] is the function; its fields are the signature θ. Given a [`Context`]
 //! (the space E, the state s_E(t), the task τ), [`Affordance::prepare`] resolves what it needs
 //! from the state (the target's pose, the people around) and returns an [`Evaluator`] that
-//! scores any area in [0, 1]. [`evaluate`] fills a whole [`AreaMap`]; [`Windowed`] re-evaluates
+//! scores any area in [0, 1]. [`evaluate`] fills a whole [`AreaMap`];
+//! [`Maps`](crate::pipeline::Maps) keeps the maps of a STAM from tick to tick and re-evaluates
 //! only where a local affordance's bounded [`Support`] moved.
 //!
 //! Built-ins, one file each:
@@ -88,6 +89,10 @@ pub trait Evaluator: Send + Sync {
     fn inputs(&self) -> Option<Vec<f64>> {
         None
     }
+    /// A promise that only areas whose centres lie within `radius` of `centre` will be asked,
+    /// so that work done once for all areas (a field of view) can stop there. Default: nothing
+    /// to do.
+    fn restrict(&mut self, _centre: Point2, _radius: f64) {}
     /// A fast path that scores every area of `space` at once (e.g. row by row on a grid):
     /// returns `false`, the default, to be scored area by area with [`Evaluator::value`].
     fn fill(&self, _space: &dyn Space, _out: &mut [f32]) -> bool {
@@ -206,60 +211,23 @@ fn fill_all(ev: &dyn Evaluator, space: &dyn Space, out: &mut [f32]) {
     });
 }
 
-fn fill_areas(ev: &dyn Evaluator, space: &dyn Space, areas: &[AreaId], out: &mut [f32]) {
-    for &a in areas {
-        out[a] = ev.value(a, space.centre(a));
-    }
-}
-
-/// An affordance map kept up to date across ticks: when the affordance reports a bounded
-/// support both times, only the areas in the old and the new support are recomputed.
-#[derive(Debug, Clone, Default)]
-pub struct Windowed {
-    map: AreaMap,
-    support: Option<Support>,
-    /// Areas evaluated by the last update (for tests and benchmarks).
-    pub last_evaluated: usize,
-}
-
-impl Windowed {
-    /// An empty map, filled by the first [`Windowed::update`].
-    pub fn new() -> Self {
-        Self::default()
-    }
-    /// The current map.
-    pub fn map(&self) -> &AreaMap {
-        &self.map
-    }
-    /// Brings the map to the state in `ctx`.
-    pub fn update(
-        &mut self,
-        affordance: &dyn Affordance,
-        ctx: &Context,
-    ) -> Result<&AreaMap, AffordanceError> {
-        let n = ctx.space.len();
-        let ev = affordance.prepare(ctx)?;
-        let new = ev.support();
-        match (self.support, new) {
-            (Some(old), Some(s)) if self.map.len() == n && old.outside == s.outside => {
-                let mut areas = Vec::new();
-                ctx.space.areas_within(old.centre, old.radius, &mut areas);
-                for &a in &areas {
-                    self.map[a] = s.outside;
-                }
-                let cleared = areas.len();
-                ctx.space.areas_within(s.centre, s.radius, &mut areas);
-                fill_areas(&*ev, ctx.space, &areas, &mut self.map);
-                self.last_evaluated = cleared + areas.len();
-            }
-            _ => {
-                self.map = AreaMap::filled(n, 0.0);
-                fill(&*ev, ctx.space, &mut self.map);
-                self.last_evaluated = n;
-            }
+/// Scores the listed areas into `out`, in parallel for long lists (each value is computed
+/// alone, so the result is the same on any number of threads).
+pub(crate) fn fill_areas(ev: &dyn Evaluator, space: &dyn Space, areas: &[AreaId], out: &mut [f32]) {
+    use rayon::prelude::*;
+    const PARALLEL: usize = 1 << 16;
+    if areas.len() < PARALLEL {
+        for &a in areas {
+            out[a] = ev.value(a, space.centre(a));
         }
-        self.support = new;
-        Ok(&self.map)
+        return;
+    }
+    let values: Vec<f32> = areas
+        .par_chunks(PARALLEL / 4)
+        .flat_map_iter(|c| c.iter().map(|&a| ev.value(a, space.centre(a))))
+        .collect();
+    for (&a, v) in areas.iter().zip(values) {
+        out[a] = v;
     }
 }
 
@@ -291,25 +259,7 @@ pub(crate) mod testutil {
 
 #[cfg(test)]
 mod tests {
-    use super::testutil::*;
     use super::*;
-    use crate::geom::Pose2;
-
-    #[test]
-    fn windowed_update_matches_full_evaluation() {
-        let g = open_grid();
-        let (mut s, t) = alice();
-        let band = DistanceBand::new(1.0, 1.5, 0.3).unwrap();
-        let mut w = Windowed::new();
-        w.update(&band, &Context { space: &g, state: &s, task: &t }).unwrap();
-        assert_eq!(w.last_evaluated, g.len());
-        s.update(1.0, "alice", Pose2::new(1.0, 0.5, 0.3), Point2::default()).unwrap();
-        let ctx = Context { space: &g, state: &s, task: &t };
-        w.update(&band, &ctx).unwrap();
-        // Two discs of radius 1.8 m: about 2 × 1018 of the 10 000 cells.
-        assert!(w.last_evaluated < g.len() / 4, "evaluated {}", w.last_evaluated);
-        assert_eq!(w.map(), &evaluate(&band, &ctx).unwrap());
-    }
 
     #[test]
     fn soft_interval_shape() {

@@ -29,9 +29,11 @@ struct Eval<'a> {
     v: &'a Visibility,
     space: &'a dyn Space,
     target: Point2,
-    /// On a grid, every cell seen from the target, swept once ([`crate::space::GridSpace::field_of_view`]);
-    /// elsewhere a segment per area.
-    fov: Option<FieldOfView>,
+    /// On a grid, the cells seen from the target, swept once on first use
+    /// ([`crate::space::GridSpace::field_of_view`]) out to `reach`; elsewhere a segment per area.
+    grid: Option<&'a crate::space::GridSpace>,
+    fov: std::sync::OnceLock<FieldOfView>,
+    reach: f64,
 }
 
 impl Evaluator for Eval<'_> {
@@ -40,8 +42,15 @@ impl Evaluator for Eval<'_> {
         if d > self.v.max_range {
             return 0.0;
         }
-        let seen = match &self.fov {
-            Some(fov) => fov.visible(a),
+        let seen = match self.grid {
+            Some(g) => self
+                .fov
+                .get_or_init(|| {
+                    let mut fov = FieldOfView::new();
+                    g.field_of_view(self.target, self.reach, &mut fov);
+                    fov
+                })
+                .visible(a),
             None => self.space.line_of_sight(at, self.target),
         };
         if !seen {
@@ -52,6 +61,10 @@ impl Evaluator for Eval<'_> {
     fn inputs(&self) -> Option<Vec<f64>> {
         Some(vec![self.target.x, self.target.y])
     }
+    /// The field of view need only reach the far side of the disc.
+    fn restrict(&mut self, centre: Point2, radius: f64) {
+        self.reach = self.reach.min(centre.dist(self.target) + radius);
+    }
     fn support(&self) -> Option<Support> {
         Some(Support { centre: self.target, radius: self.v.max_range, outside: 0.0 })
     }
@@ -61,12 +74,14 @@ impl Affordance for Visibility {
     fn prepare<'a>(&'a self, ctx: &Context<'a>) -> Result<Box<dyn Evaluator + 'a>, AffordanceError> {
         self.validate()?;
         let target = ctx.target()?.pose.position();
-        let fov = ctx.space.as_grid().map(|g| {
-            let mut fov = FieldOfView::new();
-            g.field_of_view(target, self.max_range, &mut fov);
-            fov
-        });
-        Ok(Box::new(Eval { v: self, space: ctx.space, target, fov }))
+        Ok(Box::new(Eval {
+            v: self,
+            space: ctx.space,
+            target,
+            grid: ctx.space.as_grid(),
+            fov: std::sync::OnceLock::new(),
+            reach: self.max_range,
+        }))
     }
 }
 

@@ -207,8 +207,9 @@ impl<'a> Live<'a> {
                         gain: Some(self.maps.gain()),
                         blocked: Some(self.maps.blocked()),
                         gain_weight: self.config.gain_weight,
+                        gain_bound: self.maps.gain_bound(&self.config),
                     };
-                    self.path = self.planner.plan(self.space, &req)?;
+                    self.path = self.planner.plan_in(self.space, &req)?;
                     replanned = true;
                 }
             }
@@ -240,7 +241,8 @@ impl<'a> Live<'a> {
         if !admissible || fresh.area == a || fresh.gain > gain + self.params.switch_margin {
             return None;
         }
-        // Reachable: its region is the one the fresh choice reached, or a path exists.
+        // Reachable: the path kept from the last tick ends there (`path_holds` then checks it
+        // for areas blocked since, and a replan that fails drops the path).
         let reachable = self.path.as_ref().is_some_and(|p| p.areas.last() == Some(&a));
         if !reachable {
             return None;

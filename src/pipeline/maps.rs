@@ -18,7 +18,7 @@
 //! instead; the two give the same maps (a property test over random tracks holds them to it).
 
 use super::Config;
-use crate::affordance::{Context, Evaluator, Support};
+use crate::affordance::{Context, Evaluator, Support, fill_areas};
 use crate::error::Error;
 use crate::gain::gain_at;
 use crate::map::AreaMap;
@@ -85,7 +85,6 @@ pub struct Maps {
     /// Per area, the update that last recomposed it (to recompose each area once).
     seen: Vec<u32>,
     generation: u32,
-    buf: Vec<f32>,
     stats: UpdateStats,
 }
 
@@ -130,6 +129,13 @@ impl Maps {
         self.has_roi.then_some(&self.roi.areas[..])
     }
 
+    /// What the region of interest says of the gain: outside it A_E = 0, so m = λ(1 − cost)
+    /// ≤ λ, a bound the planner turns into a tighter heuristic.
+    pub fn gain_bound(&self, config: &Config) -> Option<crate::plan::GainBound> {
+        let (centre, radius) = self.roi.disc.filter(|_| self.has_roi)?;
+        Some(crate::plan::GainBound { centre, radius, max_gain: config.lambda as f32 })
+    }
+
     fn initialise(&mut self, config: &Config, space: &dyn Space, cost: &[f32]) {
         let n = space.len();
         let lambda = config.lambda as f32;
@@ -163,7 +169,7 @@ impl Maps {
             self.initialise(config, space, cost);
         }
         let ctx = Context { space, state, task };
-        let evaluators: Vec<Box<dyn Evaluator + '_>> =
+        let mut evaluators: Vec<Box<dyn Evaluator + '_>> =
             config.layers.iter().map(|l| l.affordance.prepare(&ctx)).collect::<Result<_, _>>()?;
         let mut stats = UpdateStats::default();
         // The region of interest: the smallest zero-outside support of an absorbing input.
@@ -175,15 +181,22 @@ impl Maps {
             .filter(|s| s.outside == 0.0)
             .map(|s| (s.centre, s.radius))
             .min_by(|a, b| a.1.total_cmp(&b.1));
-        let old_roi = std::mem::take(&mut self.roi);
+        let previous = std::mem::take(&mut self.roi);
         let had_roi = self.has_roi;
-        self.roi = match roi_disc {
-            Some((c, r)) if old_roi.disc == Some((c, r)) => old_roi.clone(),
-            Some((c, r)) => Window::of(space, c, r),
-            None => Window::default(),
+        let same_disc = roi_disc.is_some() && had_roi && previous.disc == roi_disc;
+        // The old region, kept only when the region moved (the areas that leave it).
+        let old_roi = if same_disc {
+            self.roi = previous;
+            Window::default()
+        } else {
+            self.roi = match roi_disc {
+                Some((c, r)) => Window::of(space, c, r),
+                None => Window::default(),
+            };
+            previous
         };
         self.has_roi = roi_disc.is_some();
-        let roi_moved = old_roi.disc != self.roi.disc || had_roi != self.has_roi;
+        let roi_moved = !same_disc && (had_roi || self.has_roi);
         if roi_moved {
             for &a in &old_roi.areas {
                 self.in_roi[a] = false;
@@ -196,7 +209,9 @@ impl Maps {
         let mut dirty = std::mem::take(&mut self.dirty);
         dirty.clear();
         let mut everything = false;
-        for ((layer, ev), st) in config.layers.iter().zip(&evaluators).zip(&mut self.layers) {
+        // A restricted layer was written: A_E changes over the whole region.
+        let mut region_written = false;
+        for ((layer, ev), st) in config.layers.iter().zip(&mut evaluators).zip(&mut self.layers) {
             let inputs = bits(ev.inputs());
             let support = ev.support();
             let restricted = self.has_roi && layer.crop_below.is_none();
@@ -211,19 +226,18 @@ impl Maps {
                 if !st.valid || !st.restricted || st.map.len() != n {
                     st.map = AreaMap::filled(n, f32::NAN);
                     everything = true;
-                } else if let Some(over) = st.over
-                    && Some(over) != self.roi.disc
-                {
-                    for &a in &old_roi.areas {
+                } else if st.over != self.roi.disc {
+                    // The areas that left the region (the others are written just below).
+                    for &a in old_roi.areas.iter().filter(|&&a| !self.in_roi[a]) {
                         st.map[a] = f32::NAN;
                     }
-                    dirty.extend_from_slice(&old_roi.areas);
                 }
-                for &a in &self.roi.areas {
-                    st.map[a] = ev.value(a, space.centre(a));
+                if let Some((c, r)) = self.roi.disc {
+                    ev.restrict(c, r);
                 }
+                fill_areas(&**ev, space, &self.roi.areas, &mut st.map);
                 stats.evaluated += self.roi.areas.len();
-                dirty.extend_from_slice(&self.roi.areas);
+                region_written = true;
                 st.over = self.roi.disc;
             } else {
                 match (st.valid && !st.restricted && st.map.len() == n, st.support, support) {
@@ -235,9 +249,7 @@ impl Maps {
                         }
                         dirty.extend_from_slice(&areas);
                         space.areas_within(new.centre, new.radius, &mut areas);
-                        for &a in &areas {
-                            st.map[a] = ev.value(a, space.centre(a));
-                        }
+                        fill_areas(&**ev, space, &areas, &mut st.map);
                         stats.evaluated += areas.len();
                         dirty.extend_from_slice(&areas);
                     }
@@ -257,9 +269,9 @@ impl Maps {
             st.restricted = restricted;
             st.valid = true;
         }
-        if roi_moved {
-            dirty.extend_from_slice(&old_roi.areas);
+        if roi_moved || region_written {
             dirty.extend_from_slice(&self.roi.areas);
+            dirty.extend(old_roi.areas.iter().filter(|&&a| !self.in_roi[a]));
             if had_roi != self.has_roi {
                 everything = true;
             }
@@ -267,9 +279,7 @@ impl Maps {
         // A_E, m and the crop where anything was written.
         if everything {
             dirty.clear();
-            dirty.extend(0..n);
-        }
-        if !everything {
+        } else {
             // Each area once (the old and the new discs overlap).
             if self.seen.len() != n || self.generation == u32::MAX {
                 self.seen = vec![0; n];
@@ -280,29 +290,65 @@ impl Maps {
             dirty.retain(|&a| std::mem::replace(&mut seen[a], current) != current);
         }
         let lambda = config.lambda as f32;
-        let mut buf = std::mem::take(&mut self.buf);
-        buf.resize(self.layers.len(), 0.0);
-        for &a in &dirty {
-            let composed = if self.has_roi && !self.in_roi[a] {
+        let (layers, in_roi, has_roi) = (&self.layers, &self.in_roi, self.has_roi);
+        // (A_E, m, blocked) of one area, from the layers' maps.
+        let recompose = |buf: &mut Vec<f32>, a: AreaId| {
+            let composed = if has_roi && !in_roi[a] {
                 0.0
             } else {
-                for (b, l) in buf.iter_mut().zip(&self.layers) {
-                    *b = l.map[a];
-                }
-                config.phi.combine(&buf, config.unknown)
+                buf.clear();
+                buf.extend(layers.iter().map(|l| l.map[a]));
+                config.phi.combine(buf, config.unknown)
             };
-            self.composed[a] = composed;
-            self.gain[a] = gain_at(cost[a], composed, lambda);
             let mut blocked = is_lethal(cost[a]);
-            for (layer, l) in config.layers.iter().zip(&self.layers) {
+            for (layer, l) in config.layers.iter().zip(layers) {
                 if let Some(c) = layer.crop_below {
                     blocked |= l.map[a] < c;
                 }
             }
-            self.blocked[a] = blocked;
+            (composed, gain_at(cost[a], composed, lambda), blocked)
+        };
+        use rayon::prelude::*;
+        const CHUNK: usize = 4096;
+        const PARALLEL: usize = 1 << 16;
+        if everything {
+            // Every area, in place.
+            self.composed
+                .par_chunks_mut(CHUNK)
+                .zip(self.gain.par_chunks_mut(CHUNK))
+                .zip(self.blocked.par_chunks_mut(CHUNK))
+                .enumerate()
+                .for_each(|(k, ((c, g), b))| {
+                    let mut buf = Vec::with_capacity(layers.len());
+                    for i in 0..c.len() {
+                        (c[i], g[i], b[i]) = recompose(&mut buf, k * CHUNK + i);
+                    }
+                });
+        } else if dirty.len() < PARALLEL {
+            // A tick's windows: not worth waking other threads for (and on a loaded machine
+            // waiting for them costs more than the work).
+            let mut buf = Vec::with_capacity(layers.len());
+            for &a in &dirty {
+                let (composed, gain, blocked) = recompose(&mut buf, a);
+                self.composed[a] = composed;
+                self.gain[a] = gain;
+                self.blocked[a] = blocked;
+            }
+        } else {
+            let results: Vec<(f32, f32, bool)> = dirty
+                .par_chunks(CHUNK)
+                .flat_map_iter(|chunk| {
+                    let mut buf = Vec::with_capacity(layers.len());
+                    chunk.iter().map(move |&a| recompose(&mut buf, a)).collect::<Vec<_>>()
+                })
+                .collect();
+            for (&a, (composed, gain, blocked)) in dirty.iter().zip(results) {
+                self.composed[a] = composed;
+                self.gain[a] = gain;
+                self.blocked[a] = blocked;
+            }
         }
-        stats.recomposed = dirty.len();
-        self.buf = buf;
+        stats.recomposed = if everything { n } else { dirty.len() };
         self.dirty = dirty;
         self.stats = stats;
         Ok(stats)

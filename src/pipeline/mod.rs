@@ -227,8 +227,9 @@ impl Stam {
                     gain: Some(&d.gain),
                     blocked: Some(&d.blocked),
                     gain_weight: self.config.gain_weight,
+                    gain_bound: self.maps.gain_bound(&self.config),
                 };
-                self.planner.plan(space, &req)?
+                self.planner.plan_in(space, &req)?
             }
             Err(_) => None,
         };

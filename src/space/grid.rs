@@ -308,30 +308,46 @@ impl GridSpace {
     /// Squared Euclidean distance, in cells², from every cell to the nearest untraversable
     /// cell (Felzenszwalb–Huttenlocher exact distance transform, O(cells)). Cells off the map
     /// do not count as obstacles. `f64::INFINITY` everywhere when there is no obstacle.
+    ///
+    /// The first pass (the distance to the nearest obstacle in the same column) is two sweeps
+    /// over whole rows, down and up, as in Meijster et al.: the rows are read in memory order
+    /// and each step is a row-wide minimum. The second (the lower envelope of parabolas along
+    /// each row) runs on the rows in parallel. The result is the same on any number of threads.
     pub fn squared_distance_transform(&self) -> Vec<f64> {
+        use rayon::prelude::*;
         let (w, h) = (self.width, self.height);
-        let mut d: Vec<f64> =
-            self.flags.iter().map(|&f| if f & PASSABLE != 0 { f64::INFINITY } else { 0.0 }).collect();
-        let n = w.max(h);
-        let mut f = vec![0.0; n];
-        let mut out = vec![0.0; n];
-        let mut v = vec![0usize; n];
-        let mut z = vec![0.0; n + 1];
-        for i in 0..w {
-            for j in 0..h {
-                f[j] = d[j * w + i];
-            }
-            edt_1d(&f[..h], &mut out[..h], &mut v, &mut z);
-            for j in 0..h {
-                d[j * w + i] = out[j];
-            }
-        }
+        // Column distances in cells, u32::MAX for "no obstacle in this column".
+        let mut g: Vec<u32> = vec![u32::MAX; w * h];
         for j in 0..h {
-            let row = &mut d[j * w..(j + 1) * w];
-            f[..w].copy_from_slice(row);
-            edt_1d(&f[..w], &mut out[..w], &mut v, &mut z);
-            row.copy_from_slice(&out[..w]);
+            let (done, rest) = g.split_at_mut(j * w);
+            let row = &mut rest[..w];
+            let flags = &self.flags[j * w..(j + 1) * w];
+            let below = if j > 0 { Some(&done[(j - 1) * w..]) } else { None };
+            for i in 0..w {
+                row[i] = if flags[i] & PASSABLE == 0 {
+                    0
+                } else {
+                    below.map_or(u32::MAX, |b| b[i].saturating_add(1))
+                };
+            }
         }
+        for j in (0..h.saturating_sub(1)).rev() {
+            let (head, tail) = g.split_at_mut((j + 1) * w);
+            let row = &mut head[j * w..];
+            for (v, &above) in row.iter_mut().zip(&tail[..w]) {
+                *v = (*v).min(above.saturating_add(1));
+            }
+        }
+        let mut d = vec![0.0f64; w * h];
+        d.par_chunks_mut(w).zip(g.par_chunks(w)).for_each_init(
+            || (vec![0.0; w], vec![0usize; w], vec![0.0; w + 1]),
+            |(f, v, z), (row, col)| {
+                for (fi, &c) in f.iter_mut().zip(col) {
+                    *fi = if c == u32::MAX { f64::INFINITY } else { (c as f64) * (c as f64) };
+                }
+                edt_1d(f, row, v, z);
+            },
+        );
         d
     }
 
@@ -558,8 +574,11 @@ impl Space for GridSpace {
     }
 
     fn obstacle_distance(&self) -> Option<Vec<f64>> {
+        use rayon::prelude::*;
         let res = self.resolution;
-        Some(self.squared_distance_transform().into_iter().map(|d2| d2.sqrt() * res).collect())
+        let mut d = self.squared_distance_transform();
+        d.par_iter_mut().for_each(|v| *v = v.sqrt() * res);
+        Some(d)
     }
 
     fn bounds(&self) -> (Point2, Point2) {
@@ -702,6 +721,30 @@ mod tests {
                 })
                 .fold(f64::INFINITY, f64::min);
             assert_eq!(da, brute, "cell {a}");
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// The row-sweep transform against a brute-force minimum over every obstacle.
+        #[test]
+        fn distance_transform_is_exact_on_random_grids(
+            walls in proptest::collection::vec(proptest::bool::weighted(0.08), 17 * 13),
+        ) {
+            let rows: Vec<String> = (0..13).map(|r| (0..17).map(|c| if walls[r * 17 + c] { '#' } else { '.' }).collect()).collect();
+            let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
+            let g = GridSpace::from_ascii(&refs, 0.5, Point2::default(), ".", "").unwrap();
+            let d = g.squared_distance_transform();
+            let obstacles: Vec<_> = (0..g.len()).filter(|&a| !g.passable(a)).collect();
+            for (a, &da) in d.iter().enumerate() {
+                let (ai, aj) = g.cell(a);
+                let brute = obstacles.iter().map(|&o| {
+                    let (oi, oj) = g.cell(o);
+                    let (dx, dy) = (ai as f64 - oi as f64, aj as f64 - oj as f64);
+                    dx * dx + dy * dy
+                }).fold(f64::INFINITY, f64::min);
+                proptest::prop_assert_eq!(da, brute);
+            }
         }
     }
 

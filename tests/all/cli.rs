@@ -106,36 +106,68 @@ fn movingai_errors_name_the_line() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// `stam play` on the bundled world with time: one JSON line per tick, the task switching at
-/// its window, and the same lines when every map is recomputed at every tick.
+/// `stam play` on the bundled world with time from t = 58 to 62 s at 5 Hz, on `threads` rayon
+/// threads: its JSON lines, and the same lines without the timings.
+fn play_lines(extra: &[&str], threads: &str) -> (Vec<serde_json::Value>, Vec<serde_json::Value>) {
+    let mut args =
+        vec!["play", "worlds/office-day.ron", "--from", "58", "--to", "62", "--rate", "5", "--json"];
+    args.extend_from_slice(extra);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
+        .args(&args)
+        .env("RAYON_NUM_THREADS", threads)
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("json"))
+        .collect();
+    let stripped = lines
+        .iter()
+        .map(|v| {
+            let mut v = v.clone();
+            for k in ["ms", "stages_ms", "areas_evaluated", "areas_recomposed", "expanded"] {
+                v.as_object_mut().expect("object").remove(k);
+            }
+            v
+        })
+        .collect();
+    (lines, stripped)
+}
+
+/// A line per tick, the task switching at its window, and the same lines when every map is
+/// recomputed at every tick and on one thread or two.
 #[test]
-fn play_gives_a_line_per_tick_and_the_same_with_full_recomputes() {
-    let run = |extra: &[&str]| {
-        let mut args =
-            vec!["play", "worlds/office-day.ron", "--from", "58", "--to", "62", "--rate", "5", "--json"];
-        args.extend_from_slice(extra);
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam")).args(&args).output().expect("runs");
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        String::from_utf8(out.stdout).expect("utf-8")
-    };
-    let inc = run(&[]);
-    let lines: Vec<serde_json::Value> = inc.lines().map(|l| serde_json::from_str(l).expect("json")).collect();
+fn play_gives_a_line_per_tick_the_same_with_full_recomputes_and_on_any_thread_count() {
+    let (lines, inc) = play_lines(&[], "2");
     assert_eq!(lines.len(), 21);
     assert_eq!(lines[0]["task"]["target"], "bob");
     assert_eq!(lines[20]["task"]["target"], "alice");
     assert!(lines.iter().all(|l| l["goal"]["x"].is_number()), "a goal at every tick");
-    let strip = |s: &str| -> Vec<serde_json::Value> {
-        s.lines()
-            .map(|l| {
-                let mut v: serde_json::Value = serde_json::from_str(l).expect("json");
-                for k in ["ms", "stages_ms", "areas_evaluated", "areas_recomposed"] {
-                    v.as_object_mut().expect("object").remove(k);
-                }
-                v
-            })
-            .collect()
-    };
-    assert_eq!(strip(&inc), strip(&run(&["--full"])));
+    assert!(lines[1..].iter().any(|l| l["replanned"] == false), "paths are kept between ticks");
+    assert_eq!(inc, play_lines(&["--full"], "2").1, "incremental and full recomputes differ");
+    assert_eq!(inc, play_lines(&[], "1").1, "one thread and two differ");
+}
+
+/// A world with no track: every tick alike.
+#[test]
+fn play_on_a_still_world_gives_equal_ticks() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
+        .args(["play", "worlds/apartment.ron", "--to", "1", "--robot", "fixed", "--json"])
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("json"))
+        .collect();
+    assert_eq!(lines.len(), 11);
+    for l in &lines[1..] {
+        assert_eq!(l["goal"], lines[0]["goal"]);
+        assert_eq!(l["goal_changed"], false);
+        assert_eq!(l["replanned"], false);
+        assert_eq!(l["areas_evaluated"], 0, "nothing moved, nothing evaluated");
+    }
 }
 
 #[test]

@@ -57,6 +57,7 @@ fn line(tick: &Tick, areas: usize) -> serde_json::Value {
         "goal_changed": tick.goal_changed,
         "path_length": tick.path.as_ref().map(|p| p.length),
         "replanned": tick.replanned,
+        "expanded": tick.path.as_ref().filter(|_| tick.replanned).map(|p| p.expanded),
         "areas_evaluated": tick.stats.evaluated,
         "areas_recomposed": tick.stats.recomposed,
         "areas": areas,
@@ -94,15 +95,15 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
         std::fs::create_dir_all(dir)?;
     }
     let stem = a.out.as_ref().map(|d| d.join(format!("{}-play", w.name)));
+    let every = frame_every(ticks);
     let mut anim = match &stem {
         Some(s) => Some(stam::render::Animation::create(
             &s.with_extension("gif"),
             built,
-            (1000.0 * dt * frame_every(ticks) as f64) as u32,
+            (1000.0 * dt * every as f64) as u32,
         )?),
         None => None,
     };
-    let every = frame_every(ticks);
     let bar = indicatif::ProgressBar::new(ticks as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} ticks, {elapsed} ({eta} left)")
