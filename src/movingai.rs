@@ -118,6 +118,18 @@ pub struct Problem {
     pub goal: (usize, usize),
     /// Optimal octile length.
     pub optimal: f64,
+    /// How far a length may be from `optimal` by the precision it was printed with: half a
+    /// unit of its last decimal, at least 10⁻⁴ (older benchmark files round to 2 decimals).
+    pub tolerance: f64,
+}
+
+/// Half a unit of the last decimal printed in `field`, at least 10⁻⁴.
+pub fn printed_tolerance(field: &str) -> f64 {
+    let field = field.trim();
+    let mantissa = field.split(['e', 'E']).next().unwrap_or(field);
+    let exponent: i32 = field.split(['e', 'E']).nth(1).and_then(|e| e.parse().ok()).unwrap_or(0);
+    let decimals = mantissa.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
+    (0.5 * 10f64.powi(exponent - decimals)).max(1e-4)
 }
 
 /// Reads a `.map.scen` file, checking every problem against the map's size.
@@ -173,7 +185,7 @@ pub fn parse_scenarios(text: &str, path: &Path, map: &GridSpace) -> Result<Vec<P
                 err(path, line, format!("field 9 (optimal length) must be a number ≥ 0, found '{}'", f[8]))
             })?;
         let bucket = int(0, "bucket")? as u32;
-        out.push(Problem { line, bucket, start, goal, optimal });
+        out.push(Problem { line, bucket, start, goal, optimal, tolerance: printed_tolerance(f[8]) });
     }
     Ok(out)
 }
@@ -192,6 +204,8 @@ pub struct Solved {
     pub length: f64,
     /// The stored optimum.
     pub optimal: f64,
+    /// The largest accepted |length − optimal| for this problem.
+    pub tolerance: f64,
     /// Areas expanded.
     pub expanded: usize,
     /// Search time, microseconds (the fastest of the repeats, see [`run_repeated`]).
@@ -203,10 +217,11 @@ pub struct Solved {
 pub struct Report {
     /// Problems run.
     pub problems: usize,
-    /// Problems whose length is within `tolerance` of the optimum.
+    /// Problems whose length is within their tolerance of the optimum.
     pub matched: usize,
-    /// Tolerance used.
-    pub tolerance: f64,
+    /// The tolerance given for every problem; `None`: each problem's printed precision
+    /// ([`Problem::tolerance`]).
+    pub tolerance: Option<f64>,
     /// Largest |length − optimal|.
     pub max_abs_error: f64,
     /// Wall time of the whole run, ms (every repeat, on every thread).
@@ -223,15 +238,16 @@ pub struct Report {
     pub mismatches: Vec<Solved>,
 }
 
-/// Solves every problem with the shortest-path A* and compares with the stored optima.
-pub fn run(map: &GridSpace, problems: &[Problem], tolerance: f64) -> Report {
+/// Solves every problem with the shortest-path A* and compares with the stored optima, each
+/// within `tolerance` when given, else within the precision its optimum was printed with.
+pub fn run(map: &GridSpace, problems: &[Problem], tolerance: Option<f64>) -> Report {
     run_repeated(map, problems, tolerance, 1)
 }
 
 /// As [`run`], solving each problem `repeats` times in a row (at least once) and keeping the
 /// fastest time: on a shared machine the minimum is the least disturbed figure, the one to
 /// compare against a baseline timed the same way.
-pub fn run_repeated(map: &GridSpace, problems: &[Problem], tolerance: f64, repeats: usize) -> Report {
+pub fn run_repeated(map: &GridSpace, problems: &[Problem], tolerance: Option<f64>, repeats: usize) -> Report {
     let repeats = repeats.max(1);
     let t0 = Instant::now();
     let solved: Vec<Solved> = problems
@@ -249,6 +265,7 @@ pub fn run_repeated(map: &GridSpace, problems: &[Problem], tolerance: f64, repea
                 line: p.line,
                 length: found.as_ref().map_or(f64::NAN, |f| f.length),
                 optimal: p.optimal,
+                tolerance: tolerance.unwrap_or(p.tolerance),
                 expanded: found.as_ref().map_or(0, |f| f.expanded),
                 micros,
             }
@@ -256,7 +273,7 @@ pub fn run_repeated(map: &GridSpace, problems: &[Problem], tolerance: f64, repea
         .collect();
     let total_ms = t0.elapsed().as_secs_f64() * 1e3;
     let err = |s: &Solved| (s.length - s.optimal).abs();
-    let ok = |s: &Solved| err(s) <= tolerance;
+    let ok = |s: &Solved| err(s) <= s.tolerance;
     let mut times: Vec<f64> = solved.iter().map(|s| s.micros).collect();
     times.sort_by(f64::total_cmp);
     Report {
@@ -284,6 +301,23 @@ mod tests {
     const MAP: &str = "type octile\r\nheight 3\r\nwidth 4\r\nmap\r\n....\r\n.@@.\r\n....\r\n";
 
     #[test]
+    fn tolerance_follows_the_printed_precision() {
+        assert_eq!(printed_tolerance("12.34"), 0.005);
+        assert_eq!(printed_tolerance("7"), 0.5);
+        assert_eq!(printed_tolerance("1.41421356"), 1e-4, "at least 1e-4");
+        assert!((printed_tolerance("1.5e1") - 0.5).abs() < 1e-12);
+        // An old file: `version 1.0`, spaces, lengths to 2 decimals (the true one is 1 + √2).
+        let open = "type octile\nheight 3\nwidth 4\nmap\n....\n....\n....\n";
+        let g = parse_map(open, Path::new("t.map")).unwrap();
+        let scen = "version 1.0\n0 t.map 4 3 0 0 2 1 2.41\n";
+        let p = parse_scenarios(scen, Path::new("t.scen"), &g).unwrap();
+        assert_eq!(p[0].tolerance, 0.005);
+        let r = run(&g, &p, None);
+        assert_eq!((r.problems, r.matched), (1, 1), "{r:?}");
+        assert_eq!(run(&g, &p, Some(1e-4)).matched, 0, "--tolerance overrides");
+    }
+
+    #[test]
     fn parses_crlf_and_flips_rows() {
         let g = parse_map(MAP, Path::new("t.map")).unwrap();
         assert_eq!((g.width(), g.height()), (4, 3));
@@ -293,7 +327,7 @@ mod tests {
         assert_eq!(g.cell(cell(&g, (0, 0))), (0, 2));
         let scen = "version 1\n0\tt.map\t4\t3\t0\t1\t3\t1\t5\n";
         let p = parse_scenarios(scen, Path::new("t.scen"), &g).unwrap();
-        let r = run(&g, &p, 1e-4);
+        let r = run(&g, &p, Some(1e-4));
         assert_eq!((r.problems, r.matched), (1, 1), "{r:?}");
         assert_eq!(r.repeats, 1);
     }
@@ -303,14 +337,14 @@ mod tests {
         let g = parse_map(MAP, Path::new("t.map")).unwrap();
         let scen = "version 1\n0\tt.map\t4\t3\t0\t1\t3\t1\t5\n0\tt.map\t4\t3\t0\t0\t3\t2\t5\n";
         let p = parse_scenarios(scen, Path::new("t.scen"), &g).unwrap();
-        let once = run(&g, &p, 1e-4);
-        let thrice = run_repeated(&g, &p, 1e-4, 3);
+        let once = run(&g, &p, Some(1e-4));
+        let thrice = run_repeated(&g, &p, Some(1e-4), 3);
         assert_eq!((thrice.problems, thrice.matched, thrice.repeats), (2, 2, 3), "{thrice:?}");
         assert_eq!((thrice.expanded, thrice.max_abs_error), (once.expanded, once.max_abs_error));
         // The sum of two problems' times lies between the larger of them and twice it.
         assert!(thrice.search_ms * 1e3 >= thrice.median_us && thrice.median_us > 0.0, "{thrice:?}");
         assert!(thrice.search_ms * 1e3 <= 2.0 * thrice.median_us, "{thrice:?}");
-        assert_eq!(run_repeated(&g, &p, 1e-4, 0).repeats, 1, "at least once");
+        assert_eq!(run_repeated(&g, &p, Some(1e-4), 0).repeats, 1, "at least once");
     }
 
     #[test]

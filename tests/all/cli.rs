@@ -106,22 +106,24 @@ fn movingai_errors_name_the_line() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// The JSON lines `stam ARGS` prints, on `threads` rayon threads.
+fn json_lines(args: &[&str], threads: &str) -> Vec<serde_json::Value> {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
+        .args(args)
+        .env("RAYON_NUM_THREADS", threads)
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).lines().map(|l| serde_json::from_str(l).expect("json")).collect()
+}
+
 /// `stam play` on the bundled world with time from t = 58 to 62 s at 5 Hz, on `threads` rayon
 /// threads: its JSON lines, and the same lines without the timings.
 fn play_lines(extra: &[&str], threads: &str) -> (Vec<serde_json::Value>, Vec<serde_json::Value>) {
     let mut args =
         vec!["play", "worlds/office-day.ron", "--from", "58", "--to", "62", "--rate", "5", "--json"];
     args.extend_from_slice(extra);
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
-        .args(&args)
-        .env("RAYON_NUM_THREADS", threads)
-        .output()
-        .expect("runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).expect("json"))
-        .collect();
+    let lines = json_lines(&args, threads);
     let stripped = lines
         .iter()
         .map(|v| {
@@ -152,15 +154,7 @@ fn play_gives_a_line_per_tick_the_same_with_full_recomputes_and_on_any_thread_co
 /// A world with no track: every tick alike.
 #[test]
 fn play_on_a_still_world_gives_equal_ticks() {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
-        .args(["play", "worlds/apartment.ron", "--to", "1", "--robot", "fixed", "--json"])
-        .output()
-        .expect("runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).expect("json"))
-        .collect();
+    let lines = json_lines(&["play", "worlds/apartment.ron", "--to", "1", "--robot", "fixed", "--json"], "2");
     assert_eq!(lines.len(), 11);
     for l in &lines[1..] {
         assert_eq!(l["goal"], lines[0]["goal"]);

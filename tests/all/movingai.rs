@@ -8,7 +8,7 @@ fn check(name: &str, expected_problems: usize) {
     let map = read_map(&dir.join(format!("{name}.map"))).expect("map parses");
     let problems = read_scenarios(&dir.join(format!("{name}.map.scen")), &map).expect("scenarios parse");
     assert_eq!(problems.len(), expected_problems, "{name}: problem count (from the data README)");
-    let r = run(&map, &problems, 1e-4);
+    let r = run(&map, &problems, Some(1e-4));
     assert_eq!(r.matched, r.problems, "{name}: {:?}", r.mismatches);
     assert!(r.max_abs_error <= 1e-4, "{name}: max error {}", r.max_abs_error);
 }
@@ -52,6 +52,6 @@ fn corner_cutting_matters_on_the_maze() {
     let map = read_map(&dir.join("maze512-1-0.map")).expect("map parses");
     let problems = read_scenarios(&dir.join("maze512-1-0.map.scen"), &map).expect("parses");
     assert!(problems.iter().all(|p| p.optimal.fract() == 0.0));
-    let r = run(&map, &problems[problems.len() - 20..], 1e-4);
+    let r = run(&map, &problems[problems.len() - 20..], Some(1e-4));
     assert_eq!(r.matched, 20);
 }

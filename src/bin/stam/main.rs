@@ -27,9 +27,10 @@ enum Command {
         map: PathBuf,
         /// The `.map.scen` file.
         scen: PathBuf,
-        /// Largest accepted |length − optimal|.
-        #[arg(long, default_value_t = 1e-4)]
-        tolerance: f64,
+        /// Largest accepted |length − optimal| for every problem (default: half a unit of the
+        /// last decimal each optimum is printed with, at least 1e-4).
+        #[arg(long)]
+        tolerance: Option<f64>,
         /// Solve each problem N times in a row and report its fastest time (for timing on a
         /// busy machine).
         #[arg(long, value_name = "N", default_value_t = 1)]
@@ -177,8 +178,10 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
         Command::Movingai { map, scen, tolerance, repeat, json } => {
-            if !(tolerance.is_finite() && tolerance >= 0.0) {
-                return Err(bad(format!("--tolerance must be a finite number ≥ 0, got {tolerance}")));
+            if let Some(t) = tolerance
+                && !(t.is_finite() && t >= 0.0)
+            {
+                return Err(bad(format!("--tolerance must be a finite number ≥ 0, got {t}")));
             }
             if repeat == 0 {
                 return Err(bad("--repeat must be at least 1"));
@@ -191,7 +194,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
             } else {
                 say!("map        {}  ({}×{})", map.display(), grid.width(), grid.height())?;
                 say!("problems   {}", report.problems)?;
-                say!("matched    {} (|error| ≤ {})", report.matched, report.tolerance)?;
+                let within = report.tolerance.map_or("the printed precision".to_string(), |t| t.to_string());
+                say!("matched    {} (|error| ≤ {within})", report.matched)?;
                 say!("max error  {:.3e}", report.max_abs_error)?;
                 say!(
                     "total      {:.1} ms   median {:.1} µs/problem   {} expansions",
