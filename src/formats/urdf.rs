@@ -13,6 +13,13 @@
 //! Several collision elements: the largest inscribed and circumscribed radii. A file that still
 //! holds xacro (`${…}`, `$(…)`, `xacro:` elements) is rejected with the place of the first one:
 //! urdf-rs would read it without complaint and keep link names like `${namespace}base_link`.
+//!
+//! **What is read.** urdfdom, which ROS uses, reads the elements of the URDF specification and
+//! ignores everything else: Gazebo extensions, `<surface>` and `<sensor>` blocks, transmissions,
+//! comments. urdf-rs stays the parser, but it refuses some of these (a `<surface>` inside a
+//! `<collision>` makes it look for a geometry named after its contents), so the file first
+//! goes through [`as_urdfdom_reads`], which keeps only the elements urdfdom knows where it knows
+//! them. Malformed XML is reported there, with its line and column.
 
 use super::FormatError;
 use serde::Serialize;
@@ -49,7 +56,7 @@ pub fn footprint_from_str(text: &str, file: &str, link: Option<&str>) -> Result<
             ),
         });
     }
-    let robot = urdf_rs::read_from_string(text)
+    let robot = urdf_rs::read_from_string(&as_urdfdom_reads(text, file)?)
         .map_err(|e| FormatError::new(file, format!("not a valid URDF: {e}")))?;
     let with_collision = |name: &str| robot.links.iter().find(|l| l.name == name && !l.collision.is_empty());
     let chosen = match link {
@@ -119,6 +126,94 @@ pub fn footprint_from_str(text: &str, file: &str, link: Option<&str>) -> Result<
     })
 }
 
+/// Whether urdfdom reads an element `name` inside `parent` (`None`: the document's root).
+fn known(parent: Option<&[u8]>, name: &[u8]) -> bool {
+    matches!(
+        (parent, name),
+        (None, b"robot")
+            | (Some(b"robot"), b"link" | b"joint" | b"material")
+            | (Some(b"link"), b"inertial" | b"visual" | b"collision")
+            | (Some(b"inertial"), b"origin" | b"mass" | b"inertia")
+            | (Some(b"visual"), b"origin" | b"geometry" | b"material")
+            | (Some(b"collision"), b"origin" | b"geometry")
+            | (Some(b"geometry"), b"box" | b"cylinder" | b"sphere" | b"mesh" | b"capsule")
+            | (Some(b"material"), b"color" | b"texture")
+            | (
+                Some(b"joint"),
+                b"origin"
+                    | b"parent"
+                    | b"child"
+                    | b"axis"
+                    | b"calibration"
+                    | b"dynamics"
+                    | b"limit"
+                    | b"mimic"
+                    | b"safety_controller"
+            )
+    )
+}
+
+/// The URDF as urdfdom reads it: the elements of the specification where it expects them and
+/// their attributes, with everything else (and every comment and text) left out. Malformed XML
+/// is an error at its line and column.
+pub fn as_urdfdom_reads(text: &str, file: &str) -> Result<String, FormatError> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(text);
+    let mut out = quick_xml::Writer::new(Vec::new());
+    // The kept elements open around the current one, and how deep the current skipped subtree is.
+    let mut open: Vec<Vec<u8>> = Vec::new();
+    let mut skipping = 0usize;
+    let place = |offset: u64| {
+        let before = &text[..(offset as usize).min(text.len())];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        (line, column)
+    };
+    let malformed = |offset: u64, what: String| {
+        let (line, column) = place(offset);
+        FormatError { file: file.into(), line, column, message: format!("not well-formed XML: {what}") }
+    };
+    loop {
+        let event = reader.read_event().map_err(|e| malformed(reader.error_position(), e.to_string()))?;
+        let write_failed = |e: std::io::Error| FormatError::new(file, format!("cannot filter the URDF: {e}"));
+        match event {
+            Event::Eof => break,
+            Event::Start(e) => {
+                let name = e.name().as_ref().to_vec();
+                if skipping > 0 || !known(open.last().map(Vec::as_slice), &name) {
+                    skipping += 1;
+                } else {
+                    out.write_event(Event::Start(e)).map_err(write_failed)?;
+                    open.push(name);
+                }
+            }
+            Event::Empty(e) => {
+                if skipping == 0 && known(open.last().map(Vec::as_slice), e.name().as_ref()) {
+                    out.write_event(Event::Empty(e)).map_err(write_failed)?;
+                }
+            }
+            Event::End(e) => {
+                if skipping > 0 {
+                    skipping -= 1;
+                } else {
+                    open.pop();
+                    out.write_event(Event::End(e)).map_err(write_failed)?;
+                }
+            }
+            Event::Decl(e) => out.write_event(Event::Decl(e)).map_err(write_failed)?,
+            // Text, comments, processing instructions: nothing urdfdom reads.
+            _ => {}
+        }
+    }
+    if !open.is_empty() {
+        return Err(malformed(
+            text.len() as u64,
+            format!("<{}> is never closed", String::from_utf8_lossy(&open[open.len() - 1])),
+        ));
+    }
+    String::from_utf8(out.into_inner()).map_err(|e| FormatError::new(file, format!("not UTF-8: {e}")))
+}
+
 /// `text` with every XML comment blanked out (newlines kept, so places stay right).
 fn blank_comments(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
@@ -178,5 +273,31 @@ mod tests {
         let e = footprint_from_str(BOX, "r.urdf", Some("wheel")).unwrap_err();
         assert!(e.message.contains("no link 'wheel'"), "{e}");
         assert!(footprint_from_str("<robot", "bad.urdf", None).is_err());
+    }
+
+    /// Gazebo blocks, `<surface>` in a collision and unknown attributes are ignored, as urdfdom
+    /// ignores them; malformed XML names its line and column.
+    #[test]
+    fn what_urdfdom_ignores_is_ignored() {
+        let gazebo = r#"<?xml version="1.0"?>
+<robot name="g">
+  <link name="base_link">
+    <collision name="c" extra="1">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.2" length="0.1"/></geometry>
+      <surface><friction><ode><mu>10</mu></ode></friction></surface>
+    </collision>
+    <sensor name="lidar"><ray/></sensor>
+  </link>
+  <gazebo reference="base_link"><material>Gazebo/Grey</material></gazebo>
+  <transmission name="t"><type>x</type></transmission>
+</robot>"#;
+        let f = footprint_from_str(gazebo, "g.urdf", None).unwrap();
+        assert_eq!(f.inscribed_radius, 0.2);
+        let e = footprint_from_str("<robot name=\"r\">\n  <link name=\"a\">\n  </robot>", "bad.urdf", None)
+            .unwrap_err();
+        assert!(e.message.contains("well-formed"), "{e}");
+        assert_eq!(e.line, 3, "{e}");
+        assert!(e.to_string().starts_with("bad.urdf:3:"), "{e}");
     }
 }

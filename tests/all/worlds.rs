@@ -120,3 +120,18 @@ fn pictures_render_on_every_representation() {
     assert_eq!(pngs, 13);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Husarion's ROSbot 2 carries Gazebo `<surface>` blocks in its collisions, which urdfdom
+/// ignores: the footprint loads (it failed with "unknown variant '0'" before).
+#[test]
+#[ignore = "reads ../shared/data"]
+fn rosbot_urdf_loads_as_urdfdom_reads_it() {
+    let path = crate::shared_data().join("urdf/rosbot.urdf");
+    let f = stam::formats::urdf::read_footprint(&path, None).expect("rosbot footprint");
+    assert!(f.inscribed_radius > 0.05 && f.circumscribed_radius < 0.5, "{f:?}");
+    for robot in ["husky.urdf", "turtlebot3_burger.urdf"] {
+        assert!(
+            stam::formats::urdf::read_footprint(&crate::shared_data().join("urdf").join(robot), None).is_ok()
+        );
+    }
+}
