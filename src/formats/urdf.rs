@@ -187,11 +187,10 @@ pub fn as_urdfdom_reads(text: &str, file: &str) -> Result<String, FormatError> {
                     open.push(name);
                 }
             }
-            Event::Empty(e) => {
-                if skipping == 0 && known(open.last().map(Vec::as_slice), e.name().as_ref()) {
-                    out.write_event(Event::Empty(e)).map_err(write_failed)?;
-                }
+            Event::Empty(e) if skipping == 0 && known(open.last().map(Vec::as_slice), e.name().as_ref()) => {
+                out.write_event(Event::Empty(e)).map_err(write_failed)?;
             }
+            Event::Empty(_) => {}
             Event::End(e) => {
                 if skipping > 0 {
                     skipping -= 1;
