@@ -1,12 +1,12 @@
 //! Field of view on a grid: every cell seen from one point, in one sweep.
 //!
-//! [`GridSpace::line_of_sight`] walks one segment; asking it for every cell of a disc costs a
+//! [`Space::line_of_sight`](crate::space::Space::line_of_sight) walks one segment; asking it for every cell of a disc costs a
 //! walk per cell, O(r³). [`GridSpace::field_of_view`] answers the same question for all cells
 //! within a radius at once, O(r²), by shadowcasting (Bergström's recursive shadowcasting, kept
 //! iterative here and with a continuous origin).
 //!
 //! **The rule.** A cell is visible from the origin O when the segment from O to the cell's
-//! centre crosses no untraversable cell, as [`GridSpace::line_of_sight`] decides it, and both O's
+//! centre crosses no untraversable cell, as [`Space::line_of_sight`](crate::space::Space::line_of_sight) decides it, and both O's
 //! cell and the cell itself are traversable. The plane around O is cut into four cones
 //! (|dy| ≤ dx east, |dy| ≤ −dx west, |dx| < dy north, |dx| < −dy south); each is swept column by
 //! column away from O, keeping the set of slopes still unblocked. A cell's centre is tested
@@ -28,6 +28,15 @@ use crate::geom::Point2;
 /// The cells visible from one point within a radius: a bit per cell of the square window
 /// around the disc. Reuse one across ticks: [`GridSpace::field_of_view`] clears only the
 /// window it writes.
+///
+/// A cell is visible when the segment from the origin to the cell's centre crosses no
+/// untraversable cell, as [`Space::line_of_sight`](crate::space::Space::line_of_sight) decides
+/// on a grid, and both the origin's cell and the cell itself are traversable. It is computed by
+/// shadowcasting over four cones in O(r²), against O(r³) for a segment per cell. The two agree
+/// exactly except on segments that pass exactly through a cell corner or along a cell edge, where
+/// rounding decides either way (under 0.1 % of cells from origins placed on cell centres, edges
+/// and corners; none from origins in general position, both tested). An origin on the edge of a
+/// wall cell looks from the free cell beside it.
 #[derive(Debug, Clone, Default)]
 pub struct FieldOfView {
     /// Lowest column and row of the window.
@@ -81,7 +90,7 @@ struct Cone {
 }
 
 /// Slopes this close to a shadow's edge count as inside it: a segment through a cell corner
-/// is blocked when either cell beside the corner is, as in [`GridSpace::line_of_sight`], whose
+/// is blocked when either cell beside the corner is, as in [`Space::line_of_sight`](crate::space::Space::line_of_sight), whose
 /// corner test has the same relative tolerance.
 const EPS: f64 = 1e-9;
 
@@ -102,8 +111,8 @@ fn slope(v: f64, u: f64) -> f64 {
 impl GridSpace {
     /// The cells visible from `origin` whose centres lie within `radius` metres (a cell more is
     /// kept at the rim, so that a caller testing the distance itself loses nothing), written
-    /// into `fov`. See the [module docs](self) for the rule and how it agrees with
-    /// [`GridSpace::line_of_sight`]. Nothing is visible from off the map or from an
+    /// into `fov`. See [`FieldOfView`] for the rule and how it agrees with
+    /// [`Space::line_of_sight`](crate::space::Space::line_of_sight). Nothing is visible from off the map or from an
     /// untraversable cell.
     pub fn field_of_view(&self, origin: Point2, radius: f64, fov: &mut FieldOfView) {
         let res = self.resolution();
