@@ -69,6 +69,7 @@ pub mod select;
 pub mod sim;
 pub mod space;
 pub mod state;
+pub mod temporal;
 pub mod timeline;
 pub mod world;
 

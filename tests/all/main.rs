@@ -9,6 +9,7 @@ mod movingai;
 mod rosmaps;
 mod scenes;
 mod shared_worlds;
+mod temporal;
 mod worlds;
 
 use std::path::PathBuf;

@@ -99,6 +99,11 @@ enum Command {
     },
     /// Plays a world over time: the live loop, a tick per 1/rate seconds, with stable goals.
     Play(play::PlayArgs),
+    /// Models of *when* states hold (FreMEn), from long-term observations.
+    Temporal {
+        #[command(subcommand)]
+        command: temporal::TemporalCommand,
+    },
     /// Learns signatures from demonstrations (Gaussian mixtures by EM, k by BIC, GMR queries).
     Learn {
         #[command(subcommand)]
@@ -142,6 +147,7 @@ mod experiment;
 mod learn;
 mod play;
 mod run;
+mod temporal;
 
 use learn::LearnCommand;
 use run::run_world;
@@ -217,6 +223,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(if report.matched == report.problems { ExitCode::SUCCESS } else { ExitCode::from(1) })
         }
         Command::Learn { command } => learn::learn(command),
+        Command::Temporal { command } => temporal::run(command),
         Command::Play(args) => play::play(args),
         Command::Experiment { command } => experiment::run(command),
         Command::Check { world } => {
