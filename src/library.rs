@@ -5,7 +5,7 @@
 
 use crate::affordance::{
     Affordance, AffordanceError, BearingSector, Context, DistanceBand, Evaluator, Learned, PersonalSpace,
-    SemanticLabels, Visibility,
+    SemanticLabels, Temporal, Visibility,
 };
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -26,6 +26,8 @@ pub enum Signature {
     Semantic(SemanticLabels),
     /// A signature learned from demonstrations; see [`Learned`].
     Learned(Learned),
+    /// A temporal signature over FreMEn models; see [`Temporal`].
+    Temporal(Temporal),
 }
 
 impl Signature {
@@ -37,6 +39,7 @@ impl Signature {
             Signature::Visibility(s) => s,
             Signature::Semantic(s) => s,
             Signature::Learned(s) => s,
+            Signature::Temporal(s) => s,
         }
     }
     /// Checks the parameters.
@@ -49,6 +52,7 @@ impl Signature {
             Signature::Semantic(s) => s.validate(),
             // A mixture is checked when it is built or read.
             Signature::Learned(_) => Ok(()),
+            Signature::Temporal(s) => s.validate(),
         }
     }
 }
@@ -126,7 +130,14 @@ impl Library {
     pub fn load(path: &Path) -> Result<Self, LibraryError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| LibraryError::Io { path: path.display().to_string(), message: e.to_string() })?;
-        Self::parse(&text, &path.display().to_string())
+        let mut lib = Self::parse(&text, &path.display().to_string())?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        for s in lib.signatures.values_mut() {
+            if let Signature::Temporal(t) = s {
+                t.load(dir).map_err(|e| LibraryError::Io { path: e.file.clone(), message: e.to_string() })?;
+            }
+        }
+        Ok(lib)
     }
 
     /// Parses library RON text; `path` names it in errors.

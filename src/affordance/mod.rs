@@ -16,6 +16,7 @@
 //! | [`PersonalSpace`] | 1 − proxemic cost of people (asymmetric Gaussian, speed-elongated) | disc |
 //! | [`Visibility`] | line of sight to the target within a range | disc |
 //! | [`SemanticLabels`] | label → likelihood, keep-out labels → 0 | none |
+//! | [`Temporal`] | p(t) (or 1 − p(t)) of the area's FreMEn model at the world's time | none |
 //! | [`Learned`] | a fitted mixture's density of the follower's position given the target's pose | none |
 
 mod bearing;
@@ -23,6 +24,7 @@ mod distance;
 mod learned;
 mod proxemic;
 mod semantic;
+mod temporal;
 mod visibility;
 
 pub use bearing::BearingSector;
@@ -30,6 +32,7 @@ pub use distance::DistanceBand;
 pub use learned::Learned;
 pub use proxemic::PersonalSpace;
 pub use semantic::SemanticLabels;
+pub use temporal::{Temporal, TemporalScore};
 pub use visibility::Visibility;
 
 use crate::geom::Point2;
@@ -119,6 +122,9 @@ pub enum AffordanceError {
     /// A learned signature that cannot be used as asked.
     #[error("learned signature: {0}")]
     Learned(String),
+    /// A temporal signature that cannot be used as asked.
+    #[error("temporal signature: {0}")]
+    Temporal(String),
     /// An output slice whose length is not the number of areas.
     #[error("map has {got} values for {expected} areas")]
     WrongLength {

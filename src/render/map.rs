@@ -58,10 +58,17 @@ pub fn draw_map(
 
 /// Draws the panels side by side into the PNG `path`, each 990 pixels wide.
 pub fn draw_panels(path: &Path, panels: &[Panel]) -> Result<(), RenderError> {
+    draw_panel_rows(path, panels, panels.len())
+}
+
+/// Draws the panels in rows of `columns` (left to right, then top to bottom) into the PNG
+/// `path`, each 990 pixels wide.
+pub fn draw_panel_rows(path: &Path, panels: &[Panel], columns: usize) -> Result<(), RenderError> {
     let h = panels.iter().map(|p| panel_height(p.built)).max().unwrap_or(400);
-    let n = panels.len().max(1);
-    png(path, (990 * n as u32, h), |root| {
-        for (panel, area) in panels.iter().zip(root.split_evenly((1, n))) {
+    let cols = columns.clamp(1, panels.len().max(1));
+    let rows = panels.len().div_ceil(cols).max(1);
+    png(path, (990 * cols as u32, h * rows as u32), |root| {
+        for (panel, area) in panels.iter().zip(root.split_evenly((rows, cols))) {
             draw_into(&area, panel)?;
         }
         Ok(())

@@ -15,7 +15,7 @@ mod map;
 pub use anim::Animation;
 
 pub use chart::{Chart, Series, draw_charts};
-pub use map::{Overlay, Panel, draw_map, draw_panels};
+pub use map::{Overlay, Panel, draw_map, draw_panel_rows, draw_panels};
 
 use plotters::prelude::*;
 use std::path::Path;

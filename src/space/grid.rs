@@ -49,6 +49,8 @@ pub struct GridSpace {
     unknown: UnknownPolicy,
     labels: Vec<u16>,
     label_names: Vec<String>,
+    /// `labels` as runs (start, end, code) in row-major order, covering every cell.
+    label_runs: Vec<(usize, usize, u16)>,
     /// ⌈2⁶⁴ / width⌉, so that a cell id splits into (column, row) by one multiplication
     /// instead of a division; 0 where that is not exact (see [`div_magic`]).
     div_magic: u64,
@@ -109,6 +111,7 @@ impl GridSpace {
             unknown,
             labels: vec![0; expected],
             label_names: Vec::new(),
+            label_runs: vec![(0, expected, 0)],
             div_magic: div_magic(width, expected),
             cell_cost: None,
         }
@@ -282,6 +285,16 @@ impl GridSpace {
         (i < self.width && j < self.height).then_some((i, j))
     }
 
+    /// The label of every cell as a code (0: none; k: the k-th of [`GridSpace::label_names`]),
+    /// row-major like [`GridSpace::cells`].
+    pub fn label_codes(&self) -> &[u16] {
+        &self.labels
+    }
+    /// The names of the label codes 1, 2, ….
+    pub fn label_names(&self) -> &[String] {
+        &self.label_names
+    }
+
     /// Gives every cell whose centre lies inside `polygon` the semantic label `label`.
     pub fn label_polygon(&mut self, polygon: &[Point2], label: &str) -> Result<(), SpaceError> {
         super::check_polygon(&format!("label '{label}'"), polygon)?;
@@ -302,7 +315,21 @@ impl GridSpace {
                 self.labels[a] = code;
             }
         }
+        self.label_runs.clear();
+        let mut start = 0;
+        for a in 1..=self.labels.len() {
+            if a == self.labels.len() || self.labels[a] != self.labels[start] {
+                self.label_runs.push((start, a, self.labels[start]));
+                start = a;
+            }
+        }
         Ok(())
+    }
+
+    /// The label codes as runs of equal code (start, end, code), row-major, covering every
+    /// cell: a per-label value is written run by run.
+    pub fn label_runs(&self) -> &[(usize, usize, u16)] {
+        &self.label_runs
     }
 
     /// Squared Euclidean distance, in cells², from every cell to the nearest untraversable

@@ -67,6 +67,11 @@ pub trait Space: Send + Sync {
     fn extent(&self, area: AreaId) -> f64;
     /// Semantic label of the area, if it has one.
     fn label(&self, area: AreaId) -> Option<&str>;
+    /// Unique name of the area (a room's or a place's name), where the representation names its
+    /// areas. Default: none (grid cells).
+    fn name(&self, _area: AreaId) -> Option<&str> {
+        None
+    }
     /// Static normalised cost in [0, 1] ([`LETHAL`] for an obstacle).
     fn static_cost(&self, area: AreaId) -> f32;
     /// Clears `out` and fills it with the moves out of `area`.

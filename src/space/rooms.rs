@@ -133,6 +133,9 @@ impl Space for RoomSpace {
     fn label(&self, a: AreaId) -> Option<&str> {
         Some(self.rooms[a].label.as_str())
     }
+    fn name(&self, a: AreaId) -> Option<&str> {
+        Some(self.rooms[a].name.as_str())
+    }
     fn static_cost(&self, a: AreaId) -> f32 {
         self.rooms[a].cost
     }

@@ -84,6 +84,10 @@ pub struct Link {
     /// Free properties kept from the source file.
     #[serde(default)]
     pub properties: BTreeMap<String, String>,
+    /// Name of a temporal model of the edge's traversability (p(t) = P(open), a door), applied
+    /// by [`TopoSpace::apply_edge_models`].
+    #[serde(default)]
+    pub open: Option<String>,
 }
 
 /// A topological map.
@@ -94,6 +98,10 @@ pub struct TopoSpace {
     obstacles: Option<Arc<GridSpace>>,
     /// min over edges of length / straight distance (≤ 1): keeps the heuristic admissible.
     heuristic_scale: f64,
+    /// P(open) per edge index at the last applied time; empty: every edge open.
+    open: Vec<f32>,
+    /// Edges whose P(open) is below this are left out of the neighbours.
+    block_below: f32,
 }
 
 impl TopoSpace {
@@ -196,6 +204,54 @@ impl TopoSpace {
             .map(|e| (e.source().index(), e.target().index(), e.weight().0, &e.weight().1))
     }
 
+    /// Applies temporal models of edge traversability at time `t` (seconds): every link whose
+    /// [`Link::open`] names a model of `models` gets p = P(open at t). An edge with p below
+    /// `block_below` is closed (left out of the neighbours, so the planner goes around); an open
+    /// one costs 1 − (1 − cost)·p, so a door that is often shut is avoided when there is a
+    /// choice. FreMEn never predicts 0, so with `block_below` = 0 no edge is ever closed.
+    /// Returns the number of edges with a model; a link naming a model that `models` lacks is
+    /// an error.
+    pub fn apply_edge_models(
+        &mut self,
+        models: &crate::temporal::ModelSet,
+        t: f64,
+        block_below: f64,
+    ) -> Result<usize, SpaceError> {
+        if !(0.0..=1.0).contains(&block_below) {
+            return Err(SpaceError::OutOfRange {
+                what: "block_below".into(),
+                expected: "in [0, 1]",
+                value: block_below,
+            });
+        }
+        let mut open = vec![1.0; self.graph.edge_count()];
+        let mut modelled = 0;
+        for e in self.graph.edge_references() {
+            if let Some(name) = &e.weight().1.open {
+                let m = models.models.get(name).ok_or_else(|| SpaceError::UnknownArea {
+                    what: format!(
+                        "edge {} → {}",
+                        self.place(e.source().index()).name,
+                        self.place(e.target().index()).name
+                    ),
+                    kind: "temporal model",
+                    name: name.clone(),
+                })?;
+                open[e.id().index()] = m.predict(t) as f32;
+                modelled += 1;
+            }
+        }
+        self.open = open;
+        self.block_below = block_below as f32;
+        Ok(modelled)
+    }
+
+    /// P(open) of each directed edge, in the order of [`TopoSpace::links`], at the time last
+    /// applied (1 for edges without a model).
+    pub fn edge_open(&self) -> Vec<f32> {
+        (0..self.graph.edge_count()).map(|i| self.open.get(i).copied().unwrap_or(1.0)).collect()
+    }
+
     /// The underlying petgraph graph (node weights: places; edge weights: (length, link)).
     pub fn graph(&self) -> &DiGraph<Place, (f64, Link)> {
         &self.graph
@@ -230,15 +286,21 @@ impl Space for TopoSpace {
     fn label(&self, a: AreaId) -> Option<&str> {
         self.place(a).label.as_deref()
     }
+    fn name(&self, a: AreaId) -> Option<&str> {
+        Some(self.place(a).name.as_str())
+    }
     fn static_cost(&self, a: AreaId) -> f32 {
         self.place(a).cost
     }
     fn neighbours(&self, a: AreaId, out: &mut Vec<Step>) {
         out.clear();
-        out.extend(self.graph.edges(NodeIndex::new(a)).map(|e| Step {
-            to: e.target().index(),
-            length: e.weight().0,
-            cost: e.weight().1.cost,
+        out.extend(self.graph.edges(NodeIndex::new(a)).filter_map(|e| {
+            let cost = e.weight().1.cost;
+            let (p, cost) = match self.open.get(e.id().index()) {
+                Some(&p) => (p, 1.0 - (1.0 - cost) * p),
+                None => (1.0, cost),
+            };
+            (p >= self.block_below).then_some(Step { to: e.target().index(), length: e.weight().0, cost })
         }));
     }
     /// The place whose influence zone holds `p` (the nearest such if zones overlap);
@@ -324,5 +386,53 @@ mod tests {
         let mut t = corridor();
         t.add_link("p2", "p0", Link { length: Some(1.0), ..Default::default() }).unwrap();
         assert!(t.heuristic(2, 0) <= 1.0 + 1e-12);
+    }
+}
+
+#[cfg(test)]
+mod edge_model_tests {
+    use super::*;
+    use crate::plan::{AStar, PlanRequest};
+    use crate::temporal::{ModelSet, Order, PeriodGrid, TemporalModel};
+
+    /// a —door— b straight (2 m), or a → c → b around (6 m); the door is open 09:00–17:00.
+    #[test]
+    fn a_door_closed_at_night_sends_the_planner_around() {
+        let mut t = TopoSpace::new();
+        for (name, x, y) in [("a", 0.0, 0.0), ("b", 2.0, 0.0), ("c", 1.0, 2.8)] {
+            t.add_place(Place::new(name, Pose2::new(x, y, 0.0), 0.5)).unwrap();
+        }
+        let door = Link { open: Some("door".into()), ..Default::default() };
+        t.add_corridor("a", "b", door).unwrap();
+        t.add_corridor("a", "c", Link::default()).unwrap();
+        t.add_corridor("c", "b", Link::default()).unwrap();
+        let obs: Vec<(f64, f64)> = (0..14 * 144)
+            .map(|i| {
+                let s = i as f64 * 600.0;
+                (s, f64::from(u8::from((9.0..17.0).contains(&((s % 86_400.0) / 3600.0)))))
+            })
+            .collect();
+        let m = TemporalModel::fit(PeriodGrid::default(), Order::Fixed(4), &obs).unwrap();
+        let models = ModelSet::new("test", [("door".to_string(), m)].into());
+        let route = |t: &TopoSpace| {
+            let req = PlanRequest::shortest(0, 1);
+            AStar::new().plan(t, &req).unwrap().map(|p| p.areas)
+        };
+        let day = 86_400.0 * 15.0;
+        assert_eq!(t.apply_edge_models(&models, day + 12.0 * 3600.0, 0.5).unwrap(), 2);
+        assert_eq!(route(&t), Some(vec![0, 1]), "open at noon");
+        assert!(t.edge_open()[0] > 0.5);
+        t.apply_edge_models(&models, day + 2.0 * 3600.0, 0.5).unwrap();
+        assert_eq!(route(&t), Some(vec![0, 2, 1]), "closed at 02:00");
+        assert!(t.edge_open()[0] < 0.5 && t.edge_open()[0] >= crate::temporal::P_MIN as f32);
+        // With no threshold the door is never closed; only its cost says it is likely shut.
+        t.apply_edge_models(&models, day + 2.0 * 3600.0, 0.0).unwrap();
+        let mut out = Vec::new();
+        t.neighbours(0, &mut out);
+        let through = out.iter().find(|s| s.to == 1).unwrap();
+        assert!(through.cost > 0.5);
+        let bad = Link { open: Some("gate".into()), ..Default::default() };
+        t.add_link("b", "c", bad).unwrap();
+        assert!(t.apply_edge_models(&models, day, 0.5).is_err());
     }
 }

@@ -66,6 +66,13 @@ pub struct Component {
     pub phase: f64,
 }
 
+impl Component {
+    /// Its term of p(t) at `dt` = t − epoch: 2·A·cos(2π·dt/P − φ).
+    pub fn term(&self, dt: f64) -> f64 {
+        2.0 * self.amplitude * (TAU * dt / self.period - self.phase).cos()
+    }
+}
+
 /// A FreMEn model of one state: the running sums from which its spectrum follows.
 ///
 /// It keeps N, Σ s, and for every period of the grid Σ s·e^{iω_k t} and Σ e^{iω_k t}, so that
@@ -138,7 +145,6 @@ impl Fremen {
 
     /// Adds observations (time in seconds, state in [0, 1]), in any order.
     pub fn add(&mut self, obs: &[(f64, f64)]) -> Result<(), TemporalError> {
-        use rayon::prelude::*;
         if let Some(i) = obs.iter().position(|&(t, s)| !t.is_finite() || !(0.0..=1.0).contains(&s)) {
             let (t, s) = obs[i];
             return Err(TemporalError::Parameter(format!(
@@ -146,20 +152,20 @@ impl Fremen {
             )));
         }
         let k = self.grid.periods;
-        let omega = self.grid.omega();
-        let epoch = self.grid.epoch;
-        let partials: Vec<Sums> = obs.par_chunks(CHUNK).map(|c| Sums::of(c, k, omega, epoch)).collect();
-        for p in partials {
-            for (acc, v) in self.states.iter_mut().zip(&p.states) {
-                acc.0 += v.0;
-                acc.1 += v.1;
-            }
-            for (acc, v) in self.balance.iter_mut().zip(&p.balance) {
-                acc.0 += v.0;
-                acc.1 += v.1;
-            }
-            self.sum += p.sum;
+        let (omega, epoch, period) = (self.grid.omega(), self.grid.epoch, self.grid.period_max);
+        // Σ s·e^{iωt}: only observations with s ≠ 0 contribute (most, for a rare state).
+        let weighted: Vec<(f64, f64)> = obs.iter().copied().filter(|o| o.1 != 0.0).collect();
+        let states = weighted_sums(&weighted, k, omega, epoch, period);
+        let balance = balance_sums(obs, k, omega, epoch, period);
+        for (acc, v) in self.states.iter_mut().zip(&states) {
+            acc.0 += v.0;
+            acc.1 += v.1;
         }
+        for (acc, v) in self.balance.iter_mut().zip(&balance) {
+            acc.0 += v.0;
+            acc.1 += v.1;
+        }
+        self.sum += obs.iter().map(|o| o.1).sum::<f64>();
         self.count += obs.len() as u64;
         Ok(())
     }
@@ -192,7 +198,12 @@ impl Fremen {
     pub fn predictor(&self, m: usize) -> Predictor {
         let mut spectrum = self.spectrum();
         spectrum.truncate(m);
-        Predictor { mean: self.mean(), epoch: self.grid.epoch, components: spectrum }
+        Predictor {
+            mean: self.mean(),
+            epoch: self.grid.epoch,
+            cycle: self.grid.period_max,
+            components: spectrum,
+        }
     }
 
     /// p(t) with the model's own order.
@@ -208,80 +219,124 @@ pub struct Predictor {
     pub mean: f64,
     /// The grid's epoch, seconds.
     pub epoch: f64,
+    /// The grid's longest period T, seconds: every component repeats after it.
+    pub cycle: f64,
     /// The components used.
     pub components: Vec<Component>,
 }
 
 impl Predictor {
+    /// t − epoch, reduced to [0, T) (exact; it keeps the angles small and precise).
+    pub fn reduce(&self, t: f64) -> f64 {
+        reduced(t, self.epoch, self.cycle)
+    }
     /// The probability of the state at time `t` (seconds).
     pub fn at(&self, t: f64) -> f64 {
-        let dt = t - self.epoch;
-        let p = self
-            .components
-            .iter()
-            .fold(self.mean, |p, c| p + 2.0 * c.amplitude * (TAU * dt / c.period - c.phase).cos());
+        let dt = self.reduce(t);
+        let p = self.components.iter().fold(self.mean, |p, c| p + c.term(dt));
         p.clamp(P_MIN, P_MAX)
     }
 }
 
-/// The sums of one block of observations.
-struct Sums {
-    sum: f64,
-    states: Vec<(f64, f64)>,
-    balance: Vec<(f64, f64)>,
+/// Runs of equally spaced observations at least this long take the closed form of their
+/// balance sum.
+const MIN_RUN: usize = 64;
+
+/// (t − epoch) reduced to [0, T): e^{iω_k t} has period T for every k, and the reduced angle
+/// keeps its precision (an angle of 10⁶ rad loses six digits).
+fn reduced(t: f64, epoch: f64, period: f64) -> f64 {
+    (t - epoch).rem_euclid(period)
 }
 
-impl Sums {
-    /// e^{iω_k t} = (e^{iω_1 t})^k: one sine and cosine per observation, then a complex product
-    /// per period, for LANES observations side by side.
-    fn of(obs: &[(f64, f64)], k: usize, omega: f64, epoch: f64) -> Self {
-        let mut sr = vec![[0.0f64; LANES]; k];
-        let mut si = vec![[0.0f64; LANES]; k];
-        let mut br = vec![[0.0f64; LANES]; k];
-        let mut bi = vec![[0.0f64; LANES]; k];
-        let mut sum = 0.0;
-        for block in obs.chunks(LANES) {
-            let mut s = [0.0; LANES];
-            let mut zr = [1.0; LANES];
-            let mut zi = [0.0; LANES];
-            // Padding lanes carry s = 0 and z = 1: they add to the balance only, so they are
-            // counted out below.
-            for (l, &(t, v)) in block.iter().enumerate() {
-                let (sin, cos) = (omega * (t - epoch)).sin_cos();
-                s[l] = v;
-                zr[l] = cos;
-                zi[l] = sin;
-                sum += v;
-            }
-            let pad = LANES - block.len();
-            let (mut wr, mut wi) = (zr, zi);
-            for j in 0..k {
-                for l in 0..LANES {
-                    sr[j][l] += s[l] * wr[l];
-                    si[j][l] += s[l] * wi[l];
-                    br[j][l] += wr[l];
-                    bi[j][l] += wi[l];
-                    let r = wr[l] * zr[l] - wi[l] * zi[l];
-                    wi[l] = wr[l] * zi[l] + wi[l] * zr[l];
-                    wr[l] = r;
-                }
-            }
-            if pad > 0 {
-                // A padding lane has z = 1, so z^k = 1: it added exactly 1 to re, 0 to im.
-                for row in &mut br {
-                    for v in &mut row[block.len()..] {
-                        *v -= 1.0;
-                    }
-                }
-            }
-        }
-        let total = |v: &[f64; LANES]| v.iter().sum::<f64>();
-        Self {
-            sum,
-            states: sr.iter().zip(&si).map(|(r, i)| (total(r), total(i))).collect(),
-            balance: br.iter().zip(&bi).map(|(r, i)| (total(r), total(i))).collect(),
+/// Σ w·e^{iω_k (t − epoch)} for k = 1..=K over `items` (t, w), in blocks of fixed size (so the
+/// result does not depend on the number of threads), in parallel.
+fn weighted_sums(items: &[(f64, f64)], k: usize, omega: f64, epoch: f64, period: f64) -> Vec<(f64, f64)> {
+    use rayon::prelude::*;
+    let partials: Vec<Vec<(f64, f64)>> =
+        items.par_chunks(CHUNK).map(|c| weighted_block(c, k, omega, epoch, period)).collect();
+    let mut out = vec![(0.0, 0.0); k];
+    for p in partials {
+        for (acc, v) in out.iter_mut().zip(p) {
+            acc.0 += v.0;
+            acc.1 += v.1;
         }
     }
+    out
+}
+
+/// One block: e^{iω_k t} = (e^{iω_1 t})^k, one sine and cosine per observation and a complex
+/// product per period, for LANES observations side by side (padding lanes weigh 0).
+fn weighted_block(items: &[(f64, f64)], k: usize, omega: f64, epoch: f64, period: f64) -> Vec<(f64, f64)> {
+    let mut sr = vec![[0.0f64; LANES]; k];
+    let mut si = vec![[0.0f64; LANES]; k];
+    for block in items.chunks(LANES) {
+        let mut w = [0.0; LANES];
+        let mut zr = [1.0; LANES];
+        let mut zi = [0.0; LANES];
+        for (l, &(t, v)) in block.iter().enumerate() {
+            let (sin, cos) = (omega * reduced(t, epoch, period)).sin_cos();
+            w[l] = v;
+            zr[l] = cos;
+            zi[l] = sin;
+        }
+        let (mut wr, mut wi) = (zr, zi);
+        for (r, i) in sr.iter_mut().zip(si.iter_mut()) {
+            for l in 0..LANES {
+                r[l] += w[l] * wr[l];
+                i[l] += w[l] * wi[l];
+                let re = wr[l] * zr[l] - wi[l] * zi[l];
+                wi[l] = wr[l] * zi[l] + wi[l] * zr[l];
+                wr[l] = re;
+            }
+        }
+    }
+    sr.iter().zip(&si).map(|(r, i)| (r.iter().sum(), i.iter().sum())).collect()
+}
+
+/// Σ e^{iω_k (t − epoch)} over `obs`. A run of L equally spaced times t0, t0 + Δ, … sums in
+/// closed form (a Dirichlet kernel): e^{i(a + (L−1)b/2)}·sin(Lb/2)/sin(b/2) with a = ω_k t0,
+/// b = ω_k Δ, so a regularly sampled series costs K terms per run instead of K per sample; the
+/// rest is summed term by term.
+fn balance_sums(obs: &[(f64, f64)], k: usize, omega: f64, epoch: f64, period: f64) -> Vec<(f64, f64)> {
+    let mut out = vec![(0.0, 0.0); k];
+    let mut singles = Vec::new();
+    let n = obs.len();
+    let mut i = 0;
+    while i < n {
+        let mut j = i;
+        if i + 1 < n {
+            let d = obs[i + 1].0 - obs[i].0;
+            j = i + 1;
+            while j + 1 < n && ((obs[j + 1].0 - obs[j].0) - d).abs() <= 1e-12 * d.abs() {
+                j += 1;
+            }
+            let len = j - i + 1;
+            let a0 = omega * reduced(obs[i].0, epoch, period);
+            let b0 = omega * d.rem_euclid(period);
+            // Well conditioned unless some ω_k Δ is a multiple of 2π.
+            let ok = len >= MIN_RUN && d > 0.0 && (1..=k).all(|m| (m as f64 * b0 / 2.0).sin().abs() > 1e-6);
+            if ok {
+                let l = len as f64;
+                for (m, acc) in out.iter_mut().enumerate() {
+                    let m = (m + 1) as f64;
+                    let (a, b) = (m * a0, m * b0);
+                    let gain = (l * b / 2.0).sin() / (b / 2.0).sin();
+                    let (sin, cos) = (a + (l - 1.0) * b / 2.0).sin_cos();
+                    acc.0 += gain * cos;
+                    acc.1 += gain * sin;
+                }
+                i = j + 1;
+                continue;
+            }
+        }
+        singles.extend(obs[i..=j].iter().map(|o| (o.0, 1.0)));
+        i = j + 1;
+    }
+    for (acc, v) in out.iter_mut().zip(weighted_sums(&singles, k, omega, epoch, period)) {
+        acc.0 += v.0;
+        acc.1 += v.1;
+    }
+    out
 }
 
 #[cfg(test)]
@@ -374,6 +429,23 @@ mod tests {
             (s.0 - p0 * b.0).hypot(s.1 - p0 * b.1) / obs.len() as f64
         };
         assert!((wrong(0) - right(0)).abs() > 1e-3, "{} {}", wrong(0), right(0));
+    }
+
+    #[test]
+    fn closed_form_runs_match_the_term_by_term_sums() {
+        // Regular runs with a gap, a jittered stretch and single stray samples.
+        let mut obs: Vec<(f64, f64)> = (0..5000).map(|i| (1.45e9 + i as f64 * 60.0, 0.0)).collect();
+        obs.extend((0..300).map(|i| (1.46e9 + i as f64 * 60.0 + (i * 17 % 7) as f64, 1.0)));
+        obs.extend((0..2000).map(|i| (1.47e9 + i as f64 * 0.1, 0.5)));
+        obs.push((1.48e9, 1.0));
+        let (k, grid) = (84, PeriodGrid::default());
+        let (omega, epoch, period) = (grid.omega(), grid.epoch, grid.period_max);
+        let fast = balance_sums(&obs, k, omega, epoch, period);
+        let ones: Vec<(f64, f64)> = obs.iter().map(|o| (o.0, 1.0)).collect();
+        let slow = weighted_sums(&ones, k, omega, epoch, period);
+        for (a, b) in fast.iter().zip(&slow) {
+            assert!((a.0 - b.0).abs() < 1e-8 && (a.1 - b.1).abs() < 1e-8, "{a:?} vs {b:?}");
+        }
     }
 
     #[test]

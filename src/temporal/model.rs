@@ -1,6 +1,6 @@
 //! A fitted temporal model of one area, its order, and the model file.
 
-use super::{DailyHistogram, Fremen, PeriodGrid, TemporalError, mse};
+use super::{DailyHistogram, Fremen, PeriodGrid, TemporalError};
 use crate::formats::FormatError;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -73,13 +73,7 @@ impl TemporalModel {
                 let head = ((obs.len() as f64 * (1.0 - VALIDATION_TAIL)).ceil() as usize).clamp(1, obs.len());
                 let (train, tail) = obs.split_at(head);
                 let mut f = Fremen::fit(grid, 0, train)?;
-                let (times, states): (Vec<f64>, Vec<f64>) = tail.iter().copied().unzip();
-                let errors: Vec<f64> = (0..=MAX_AUTO_ORDER)
-                    .map(|m| {
-                        let p = f.predictor(m);
-                        mse(&times.iter().map(|&t| p.at(t)).collect::<Vec<_>>(), &states)
-                    })
-                    .collect();
+                let errors = tail_errors(&f, tail);
                 let chosen = if tail.is_empty() {
                     0
                 } else {
@@ -99,6 +93,28 @@ impl TemporalModel {
     pub fn predict(&self, t: f64) -> f64 {
         self.fremen.predict(t)
     }
+}
+
+/// Squared error on `tail` of FreMEn at every order m = 0..=MAX_AUTO_ORDER: the components are
+/// evaluated once per time and summed order by order.
+fn tail_errors(f: &Fremen, tail: &[(f64, f64)]) -> Vec<f64> {
+    let p = f.predictor(MAX_AUTO_ORDER);
+    let mut sq = [0.0; MAX_AUTO_ORDER + 1];
+    for &(t, s) in tail {
+        let mut acc = p.mean;
+        let e = acc.clamp(super::P_MIN, super::P_MAX) - s;
+        sq[0] += e * e;
+        for (m, c) in p.components.iter().enumerate() {
+            acc += c.term(p.reduce(t));
+            let e = acc.clamp(super::P_MIN, super::P_MAX) - s;
+            sq[m + 1] += e * e;
+        }
+    }
+    // Fewer components than orders (a short grid): the higher orders repeat the last.
+    for m in p.components.len() + 1..sq.len() {
+        sq[m] = sq[p.components.len()];
+    }
+    sq.iter().map(|e| e / tail.len().max(1) as f64).collect()
 }
 
 /// Version of the model file written by [`ModelSet::save`].

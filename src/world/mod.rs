@@ -67,6 +67,8 @@ pub struct World {
     pub time: f64,
     /// The STAM configuration.
     pub config: Config,
+    /// Per space: the edge models of a topological space and its closing threshold.
+    pub edge_models: Vec<Option<(Arc<crate::temporal::ModelSet>, f64)>>,
 }
 
 /// The 1-based line and column of the first occurrence of `needle` in `text` outside `//`
@@ -148,6 +150,7 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
         .map_err(|e| at("cost_scaling_factor", e.to_string()))?;
     // The spaces, in order (derived spaces refer to earlier grids).
     let mut spaces: Vec<(String, Built, AreaMap)> = Vec::new();
+    let mut edge_models = Vec::new();
     for spec in &w.spaces {
         let name = spec.name().to_string();
         if spaces.iter().any(|(n, ..)| *n == name) {
@@ -184,7 +187,7 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
                 }
                 Built::Grid(Arc::new(m.grid))
             }
-            SpaceSpec::Topological { places, edges, .. } => {
+            SpaceSpec::Topological { places, edges, edge_models: models, block_below, .. } => {
                 let mut t = TopoSpace::new();
                 for p in places {
                     t.add_place(p.clone())
@@ -202,6 +205,14 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
                 }
                 if t.is_empty() {
                     return Err(here("the graph has no places".into()));
+                }
+                if let Some(f) = models {
+                    let set = crate::temporal::ModelSet::load(&dir.join(f))
+                        .map_err(|e| at(&format!("\"{f}\""), format!("space '{name}': {e}")))?;
+                    t.apply_edge_models(&set, w.time, *block_below).map_err(|e| here(e.to_string()))?;
+                    edge_models.push(Some((Arc::new(set), *block_below)));
+                } else {
+                    edge_models.push(None);
                 }
                 Built::Topo(t)
             }
@@ -234,6 +245,9 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
                 Built::Rooms(rooms_from_grid(&g, rooms, *min_door_width).map_err(|e| here(e.to_string()))?)
             }
         };
+        if edge_models.len() < spaces.len() + 1 {
+            edge_models.push(None);
+        }
         let cost = crate::costmap::costmap(built.space(), &inflation);
         spaces.push((name, built, cost));
     }
@@ -299,14 +313,20 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
         at(&needle, e.to_string())
     })?;
     let state = timeline.at(w.time).map_err(|e| at("entities", e.to_string()))?;
-    // The library and the layers.
-    for (n, s) in &w.library {
+    // The library (reading the temporal signatures' model files) and the layers.
+    let mut library = w.library.clone();
+    for (n, s) in library.iter_mut() {
+        if let crate::library::Signature::Temporal(t) = s {
+            t.load(dir).map_err(|e| at(&format!("\"{}\"", t.models), format!("signature '{n}': {e}")))?;
+        }
+    }
+    for (n, s) in &library {
         s.validate().map_err(|e| at(&format!("\"{n}\""), format!("signature '{n}': {e}")))?;
     }
     let mut layers = Vec::new();
     for l in &w.layers {
-        let s = w.library.get(&l.signature).ok_or_else(|| {
-            let known: Vec<&str> = w.library.keys().map(String::as_str).collect();
+        let s = library.get(&l.signature).ok_or_else(|| {
+            let known: Vec<&str> = library.keys().map(String::as_str).collect();
             at(
                 &format!("signature: \"{}\"", l.signature),
                 format!(
@@ -360,10 +380,27 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
         timeline,
         time: w.time,
         config,
+        edge_models,
     })
 }
 
 impl World {
+    /// Moves the world to time `t`: s_E(t) and τ(t) from the timeline, and the traversability
+    /// of modelled edges. Temporal signatures read the time from the state.
+    pub fn set_time(&mut self, t: f64) -> Result<(), Error> {
+        if !t.is_finite() {
+            return Err(Error::Parameter(format!("the world time must be finite, got {t}")));
+        }
+        self.state = self.timeline.at(t).map_err(|e| Error::Parameter(e.to_string()))?;
+        for ((_, built, _), models) in self.spaces.iter_mut().zip(&self.edge_models) {
+            if let (Built::Topo(topo), Some((set, block))) = (built, models) {
+                topo.apply_edge_models(set, t, *block).map_err(|e| Error::Parameter(e.to_string()))?;
+            }
+        }
+        self.time = t;
+        Ok(())
+    }
+
     /// One tick of the STAM for `task` over space `index`.
     pub fn tick(&self, index: usize, task: &Task) -> Result<crate::pipeline::Outcome, Error> {
         let (_, built, cost) = self.spaces.get(index).ok_or_else(|| {

@@ -103,6 +103,13 @@ pub enum SpaceSpec {
         places: Vec<Place>,
         /// The edges.
         edges: Vec<EdgeSpec>,
+        /// A temporal model file (`stam temporal fit`) for the edges whose link names a model
+        /// in `open`: their traversability at the world's time.
+        #[serde(default)]
+        edge_models: Option<String>,
+        /// Edges whose P(open) at the world's time is below this are closed.
+        #[serde(default = "half")]
+        block_below: f64,
     },
     /// Rooms and doors.
     Rooms {
@@ -161,6 +168,9 @@ fn dot() -> String {
 }
 fn question() -> String {
     "?".into()
+}
+fn half() -> f64 {
+    0.5
 }
 fn door_width() -> f64 {
     0.6

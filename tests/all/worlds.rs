@@ -40,6 +40,29 @@ fn bundled_worlds_run_on_every_representation() {
 }
 
 #[test]
+fn aruba_meets_the_resident_where_they_are_likely_at_that_hour() {
+    // Day 112 (after the 112 days the presence models were fitted on), at 03:00 and 19:00.
+    let room_at = |hour: u32| {
+        let t = (112 * 86_400 + hour * 3600).to_string();
+        let out = stam(&["compare", "worlds/aruba.ron", "--time", &t, "--json"], &root());
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+        let world = stam::world::load(&root().join("worlds/aruba.ron")).expect("world");
+        let runs = v["runs"].as_array().expect("runs").clone();
+        runs.iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let area = r["goal"]["area"].as_u64().expect("goal") as usize;
+                world.spaces[i].1.space().label(area).expect("label").to_string()
+            })
+            .collect::<Vec<_>>()
+    };
+    // The same temporal signature on the grid (cells take their room's model) and on the rooms.
+    assert_eq!(room_at(3), ["Master_Bedroom", "Master_Bedroom"]);
+    assert_eq!(room_at(19), ["Living_Room", "Living_Room"]);
+}
+
+#[test]
 fn run_writes_maps_for_nav2() {
     let dir = std::env::temp_dir().join(format!("stam-run-{}", std::process::id()));
     let out = stam(&["run", "worlds/apartment.ron", "--out", dir.to_str().expect("path")], &root());

@@ -51,6 +51,10 @@ enum Command {
         /// Write every map of the run here: PNG pictures, and map_server YAML + PGM for grids.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Evaluate at this world time, seconds, instead of the world's `time` (the state from
+        /// the tracks, the tasks active then, temporal models at that time).
+        #[arg(long)]
+        time: Option<f64>,
         /// Print as JSON.
         #[arg(long)]
         json: bool,
@@ -62,6 +66,10 @@ enum Command {
         /// Write the composed A_E and the gain map of every space here, as PNG.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Evaluate at this world time, seconds, instead of the world's `time` (the state from
+        /// the tracks, the tasks active then, temporal models at that time).
+        #[arg(long)]
+        time: Option<f64>,
         /// Print as JSON.
         #[arg(long)]
         json: bool,
@@ -244,8 +252,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
             )?;
             Ok(ExitCode::SUCCESS)
         }
-        Command::Run { world, out, json } => run_world(&world, out.as_deref(), json, false),
-        Command::Compare { world, out, json } => run_world(&world, out.as_deref(), json, true),
+        Command::Run { world, out, time, json } => run_world(&world, out.as_deref(), time, json, false),
+        Command::Compare { world, out, time, json } => run_world(&world, out.as_deref(), time, json, true),
         Command::Simulate { world, steps, seed, d_min, d_max, out } => {
             let w = stam::world::load(&world).map_err(bad_at)?;
             let (fw, radius) = stam::experiment::FollowingWorld::from_world(&w).map_err(bad)?;

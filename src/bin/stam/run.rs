@@ -50,15 +50,19 @@ fn report(
 pub fn run_world(
     path: &std::path::Path,
     out_dir: Option<&std::path::Path>,
+    time: Option<f64>,
     json: bool,
     all_spaces: bool,
 ) -> Result<ExitCode> {
-    let w = stam::world::load(path).map_err(bad_at)?;
+    let mut w = stam::world::load(path).map_err(bad_at)?;
+    if let Some(t) = time {
+        w.set_time(t).map_err(|e| bad(format!("--time {t}: {e}")))?;
+    }
     let indices: Vec<usize> = if all_spaces { (0..w.spaces.len()).collect() } else { vec![0] };
     let mut reports = Vec::new();
     let active = w.state.tasks().to_vec();
     if active.is_empty() {
-        return Err(bad(format!("no task is active at t = {} s (the world's `time`)", w.time)));
+        return Err(bad(format!("no task is active at t = {} s", w.time)));
     }
     for task in &active {
         let mut outcomes = Vec::new();
