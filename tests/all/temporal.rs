@@ -124,3 +124,23 @@ fn temporal_commands_fit_predict_and_refuse_bad_files() {
     assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+#[ignore = "reads ../shared/data/temporal"]
+fn the_bundled_aruba_presence_models_are_fitted_from_the_casas_data() {
+    let d = shared_data().join("temporal/aruba");
+    let series = stam::temporal::read_locations(&d.join("location.min"), &d.join("location.names"), 60.0)
+        .expect("aruba");
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let bundled = stam::temporal::ModelSet::load(&root.join("worlds/aruba/presence.ron")).expect("bundled");
+    assert_eq!(bundled.models.len(), series.len());
+    for (room, obs) in &series {
+        let m = TemporalModel::fit(PeriodGrid::default(), Order::Auto, obs).expect("fit");
+        let b = &bundled.models[room];
+        assert_eq!((m.fremen.count, m.fremen.order), (b.fremen.count, b.fremen.order), "{room}");
+        for h in 0..48 {
+            let t = 112.0 * 86_400.0 + h as f64 * 1800.0;
+            assert!((m.predict(t) - b.predict(t)).abs() < 1e-9, "{room} at {t}");
+        }
+    }
+}

@@ -93,6 +93,10 @@ pub struct FitArgs {
     /// observations, no test data).
     #[arg(long, default_value = "auto", value_parser = parse_order)]
     order: Order,
+    /// Hold out the last N days of every area's observations: fit on the rest (the model
+    /// written), and score FreMEn, the static mean and the histogram on the held-out days.
+    #[arg(long, value_name = "N")]
+    hold_out_days: Option<f64>,
     /// The model file to write (RON), replaced atomically.
     #[arg(long)]
     out: PathBuf,
@@ -116,10 +120,31 @@ fn fit_all(series: BTreeMap<String, Vec<(f64, f64)>>, f: &FitArgs, source: Strin
     {
         return Err(bad(format!("--order {m} is more than the {} periods of the grid", f.periods)));
     }
+    if let Some(d) = f.hold_out_days
+        && !(d.is_finite() && d > 0.0)
+    {
+        return Err(bad(format!("--hold-out-days must be a positive number of days, got {d}")));
+    }
     let mut models = BTreeMap::new();
+    let mut held_out = Vec::new();
     for (area, obs) in series {
-        let m = TemporalModel::fit(grid, f.order, &obs)
-            .map_err(|e| bad(format!("{source}: area '{area}': {e}")))?;
+        let (train, test) = match f.hold_out_days {
+            Some(days) => {
+                let last = obs.last().map_or(0.0, |o| o.0);
+                let cut = obs.partition_point(|o| o.0 <= last - days * 86_400.0);
+                if cut == 0 {
+                    return Err(bad(format!("{source}: area '{area}': --hold-out-days {days} leaves nothing to fit")));
+                }
+                obs.split_at(cut)
+            }
+            None => (&obs[..], &obs[..0]),
+        };
+        let m = TemporalModel::fit(grid, f.order, train).map_err(|e| bad(format!("{source}: area '{area}': {e}")))?;
+        if !test.is_empty() {
+            let (times, states) = test.iter().copied().unzip();
+            let e = evaluate(&m, &[HeldOut { name: area.clone(), times, states }]);
+            held_out.push((area.clone(), test.len(), e));
+        }
         models.insert(area, m);
     }
     let set = ModelSet::new(source, models);
@@ -141,7 +166,15 @@ fn fit_all(series: BTreeMap<String, Vec<(f64, f64)>>, f: &FitArgs, source: Strin
         })
         .collect();
     if f.json {
-        say!("{}", serde_json::to_string_pretty(&serde_json::json!({"out": f.out, "models": summary}))?)?;
+        let held: Vec<_> = held_out
+            .iter()
+            .map(|(area, n, e)| {
+                serde_json::json!({"area": area, "observations": n, "fremen": e.fremen,
+                    "static_mean": e.static_mean, "histogram": e.histogram})
+            })
+            .collect();
+        let v = serde_json::json!({"out": f.out, "models": summary, "held_out": held});
+        say!("{}", serde_json::to_string_pretty(&v)?)?;
     } else {
         for (area, m) in &set.models {
             let periods: Vec<String> = m
@@ -159,6 +192,21 @@ fn fit_all(series: BTreeMap<String, Vec<(f64, f64)>>, f: &FitArgs, source: Strin
                 m.fremen.order,
                 periods.join(", ")
             )?;
+        }
+        if !held_out.is_empty() {
+            say!("held out: the last {} days of every area", f.hold_out_days.unwrap_or_default())?;
+            say!("{:<20} {:>8} {:>16} {:>16} {:>16}", "area", "obs", "FreMEn mse/auc", "mean mse/auc", "hist. mse/auc")?;
+            let fmt = |s: stam::temporal::Scores| {
+                format!("{:.4}/{}", s.mse, s.auc.map_or("  –  ".into(), |a| format!("{a:.3}")))
+            };
+            for (area, n, e) in &held_out {
+                say!(
+                    "{area:<20} {n:>8} {:>16} {:>16} {:>16}",
+                    fmt(e.fremen),
+                    fmt(e.static_mean),
+                    fmt(e.histogram)
+                )?;
+            }
         }
         say!("wrote {}", f.out.display())?;
     }
