@@ -52,6 +52,7 @@ pub mod compose;
 pub mod costmap;
 mod error;
 pub mod experiment;
+pub mod footprint;
 pub mod formats;
 pub mod gain;
 pub mod geom;

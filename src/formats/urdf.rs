@@ -22,19 +22,13 @@
 //! them. Malformed XML is reported there, with its line and column.
 
 use super::FormatError;
-use serde::Serialize;
+use crate::geom::Point2;
 use std::path::Path;
 
-/// The footprint radii of a robot.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Footprint {
-    /// The link it was taken from.
-    pub link: String,
-    /// Radius of the largest circle about the link's origin inside the footprint, metres.
-    pub inscribed_radius: f64,
-    /// Radius of the smallest circle about the link's origin holding the footprint, metres.
-    pub circumscribed_radius: f64,
-}
+pub use crate::footprint::Footprint;
+
+/// Points on the rim of each circle of a projected cylinder, sphere or capsule.
+const RIM: usize = 128;
 
 /// Reads the footprint of `link` (or the base link) from a URDF file.
 pub fn read_footprint(path: &Path, link: Option<&str>) -> Result<Footprint, FormatError> {
@@ -44,7 +38,92 @@ pub fn read_footprint(path: &Path, link: Option<&str>) -> Result<Footprint, Form
     footprint_from_str(&text, &file, link)
 }
 
+fn pose(p: &urdf_rs::Pose) -> nalgebra::Isometry3<f64> {
+    let (x, r) = (p.xyz.0, p.rpy.0);
+    // URDF rpy: fixed-axis roll, pitch, yaw, R = Rz(yaw)·Ry(pitch)·Rx(roll), as nalgebra's.
+    nalgebra::Isometry3::from_parts(
+        nalgebra::Translation3::new(x[0], x[1], x[2]),
+        nalgebra::UnitQuaternion::from_euler_angles(r[0], r[1], r[2]),
+    )
+}
+
+/// The links rigidly attached to `base` (through fixed joints, either way), with their poses
+/// in `base`'s frame, `base` first.
+fn rigid_group(robot: &urdf_rs::Robot, base: &str) -> Vec<(String, nalgebra::Isometry3<f64>)> {
+    let mut out = vec![(base.to_string(), nalgebra::Isometry3::identity())];
+    let mut i = 0;
+    while i < out.len() {
+        let (name, at) = out[i].clone();
+        for j in robot.joints.iter().filter(|j| matches!(j.joint_type, urdf_rs::JointType::Fixed)) {
+            let next = if j.parent.link == name {
+                Some((j.child.link.clone(), at * pose(&j.origin)))
+            } else if j.child.link == name {
+                Some((j.parent.link.clone(), at * pose(&j.origin).inverse()))
+            } else {
+                None
+            };
+            if let Some((n, p)) = next
+                && !out.iter().any(|(m, _)| *m == n)
+            {
+                out.push((n, p));
+            }
+        }
+        i += 1;
+    }
+    out
+}
+
+/// The floor projection of one collision geometry placed at `at` (metres, in the base frame).
+fn project(geometry: &urdf_rs::Geometry, at: &nalgebra::Isometry3<f64>) -> Option<Vec<Point2>> {
+    use nalgebra::Point3;
+    let flat = |p: Point3<f64>| {
+        let q = at * p;
+        Point2::new(q.x, q.y)
+    };
+    let rim = |c: Point2, r: f64| {
+        (0..RIM).map(move |k| {
+            let a = std::f64::consts::TAU * k as f64 / RIM as f64;
+            Point2::new(c.x + r * a.cos(), c.y + r * a.sin())
+        })
+    };
+    Some(match geometry {
+        urdf_rs::Geometry::Box { size } => {
+            let h = [size[0] / 2.0, size[1] / 2.0, size[2] / 2.0];
+            (0..8)
+                .map(|k| {
+                    let s = |b: usize| if k & (1 << b) == 0 { -h[b] } else { h[b] };
+                    flat(Point3::new(s(0), s(1), s(2)))
+                })
+                .collect()
+        }
+        urdf_rs::Geometry::Cylinder { radius, length } => {
+            // Rims of both end discs, in the cylinder's own frame (axis along z).
+            let mut pts = Vec::with_capacity(2 * RIM);
+            for z in [-length / 2.0, length / 2.0] {
+                pts.extend((0..RIM).map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / RIM as f64;
+                    flat(Point3::new(radius * a.cos(), radius * a.sin(), z))
+                }));
+            }
+            pts
+        }
+        urdf_rs::Geometry::Sphere { radius } => rim(flat(Point3::origin()), *radius).collect(),
+        urdf_rs::Geometry::Capsule { radius, length } => {
+            let ends =
+                [flat(Point3::new(0.0, 0.0, -length / 2.0)), flat(Point3::new(0.0, 0.0, length / 2.0))];
+            ends.iter().flat_map(|&c| rim(c, *radius)).collect()
+        }
+        urdf_rs::Geometry::Mesh { .. } => return None,
+    })
+}
+
 /// [`read_footprint`] from URDF text; `file` names it in errors.
+///
+/// The footprint is the convex hull of the floor projections of the collision geometry of the
+/// base link and of every link fixed to it (fixed joints only: wheels and arms move, and
+/// costmap_2d footprints leave them out), in the base link's frame. Meshes are not read: they
+/// are skipped when other geometry remains, and a footprint of meshes only is an error that
+/// names them.
 pub fn footprint_from_str(text: &str, file: &str, link: Option<&str>) -> Result<Footprint, FormatError> {
     if let Some((line, column, what)) = unexpanded_xacro(text) {
         return Err(FormatError {
@@ -58,72 +137,56 @@ pub fn footprint_from_str(text: &str, file: &str, link: Option<&str>) -> Result<
     }
     let robot = urdf_rs::read_from_string(&as_urdfdom_reads(text, file)?)
         .map_err(|e| FormatError::new(file, format!("not a valid URDF: {e}")))?;
-    let with_collision = |name: &str| robot.links.iter().find(|l| l.name == name && !l.collision.is_empty());
-    let chosen = match link {
-        Some(name) => robot.links.iter().find(|l| l.name == name).ok_or_else(|| {
+    let has = |name: &str| robot.links.iter().any(|l| l.name == name);
+    let base = match link {
+        Some(name) if has(name) => name.to_string(),
+        Some(name) => {
             let names: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
-            FormatError::new(file, format!("no link '{name}' (the robot has: {})", names.join(", ")))
-        })?,
-        None => with_collision("base_link").or_else(|| with_collision("base_footprint")).ok_or_else(|| {
-            FormatError::new(file, "neither base_link nor base_footprint has collision geometry; name the link or give a radius")
-        })?,
+            return Err(FormatError::new(
+                file,
+                format!("no link '{name}' (the robot has: {})", names.join(", ")),
+            ));
+        }
+        None if has("base_link") => "base_link".into(),
+        None if has("base_footprint") => "base_footprint".into(),
+        None => {
+            return Err(FormatError::new(
+                file,
+                "no base_link or base_footprint; name the link (--link) or give a radius",
+            ));
+        }
     };
-    if chosen.collision.is_empty() {
-        return Err(FormatError::new(
-            file,
-            format!("link '{}' has no collision geometry; give a radius", chosen.name),
-        ));
+    let mut points = Vec::new();
+    let mut used = Vec::new();
+    let mut meshes = Vec::new();
+    for (name, at) in rigid_group(&robot, &base) {
+        let Some(l) = robot.links.iter().find(|l| l.name == name) else { continue };
+        for c in &l.collision {
+            match project(&c.geometry, &(at * pose(&c.origin))) {
+                Some(p) => {
+                    points.extend(p);
+                    if !used.contains(&name) {
+                        used.push(name.clone());
+                    }
+                }
+                None => {
+                    if let urdf_rs::Geometry::Mesh { filename, .. } = &c.geometry {
+                        meshes.push(format!("link '{name}': {filename}"));
+                    }
+                }
+            }
+        }
     }
-    let (mut inscribed, mut circumscribed) = (0.0f64, 0.0f64);
-    for c in &chosen.collision {
-        let (ox, oy, yaw) = (c.origin.xyz[0], c.origin.xyz[1], c.origin.rpy[2]);
-        let off = ox.hypot(oy);
-        let (i, o) = match &c.geometry {
-            urdf_rs::Geometry::Box { size } => {
-                let (hx, hy) = (0.5 * size[0], 0.5 * size[1]);
-                let (s, co) = yaw.sin_cos();
-                let corners: Vec<(f64, f64)> = [(hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy)]
-                    .iter()
-                    .map(|&(x, y)| (ox + co * x - s * y, oy + s * x + co * y))
-                    .collect();
-                let far = corners.iter().map(|(x, y)| x.hypot(*y)).fold(0.0, f64::max);
-                let near = (0..4)
-                    .map(|k| {
-                        let (a, b) = (corners[k], corners[(k + 1) % 4]);
-                        crate::geom::point_segment_distance(
-                            crate::geom::Point2::default(),
-                            crate::geom::Point2::new(a.0, a.1),
-                            crate::geom::Point2::new(b.0, b.1),
-                        )
-                    })
-                    .fold(f64::INFINITY, f64::min);
-                let inside = ox.abs() <= hx && oy.abs() <= hy; // origin inside the box
-                (if inside { near } else { 0.0 }, far)
-            }
-            urdf_rs::Geometry::Cylinder { radius, .. }
-            | urdf_rs::Geometry::Sphere { radius }
-            | urdf_rs::Geometry::Capsule { radius, .. } => ((radius - off).max(0.0), radius + off),
-            urdf_rs::Geometry::Mesh { filename, .. } => {
-                return Err(FormatError::new(
-                    file,
-                    format!(
-                        "link '{}' collides as a mesh ({filename}); give the robot's radius explicitly",
-                        chosen.name
-                    ),
-                ));
-            }
+    if points.is_empty() {
+        let why = if meshes.is_empty() {
+            format!("link '{base}' and the links fixed to it have no collision geometry")
+        } else {
+            format!("the footprint would come from meshes only ({}), which are not read", meshes.join("; "))
         };
-        inscribed = inscribed.max(i);
-        circumscribed = circumscribed.max(o);
+        return Err(FormatError::new(file, format!("{why}; give the robot's radius or footprint polygon")));
     }
-    if !(circumscribed.is_finite() && circumscribed > 0.0) {
-        return Err(FormatError::new(file, format!("link '{}' has an empty footprint", chosen.name)));
-    }
-    Ok(Footprint {
-        link: chosen.name.clone(),
-        inscribed_radius: inscribed,
-        circumscribed_radius: circumscribed,
-    })
+    Footprint::hull_of(&points, used)
+        .map_err(|e| FormatError::new(file, format!("link '{base}': the footprint is empty ({e})")))
 }
 
 /// Whether urdfdom reads an element `name` inside `parent` (`None`: the document's root).
@@ -253,12 +316,17 @@ mod tests {
     #[test]
     fn box_and_cylinder_footprints() {
         let f = footprint_from_str(BOX, "r.urdf", None).unwrap();
-        assert_eq!(f.link, "base_link");
+        assert_eq!(f.links, ["base_link"]);
+        assert_eq!(f.polygon.len(), 4);
         assert!((f.inscribed_radius - 0.038).abs() < 1e-12, "{f:?}");
         assert!((f.circumscribed_radius - 0.102f64.hypot(0.07)).abs() < 1e-12);
         let cyl = r#"<robot name="c"><link name="base_link"><collision><geometry><cylinder radius="0.25" length="0.3"/></geometry></collision></link></robot>"#;
         let f = footprint_from_str(cyl, "c.urdf", None).unwrap();
-        assert_eq!((f.inscribed_radius, f.circumscribed_radius), (0.25, 0.25));
+        // A 128-gon on the circle: the circumscribed radius exact, the inscribed within 0.1 mm.
+        assert!(
+            (f.circumscribed_radius - 0.25).abs() < 1e-12 && (f.inscribed_radius - 0.25).abs() < 1e-4,
+            "{f:?}"
+        );
     }
 
     #[test]
@@ -268,10 +336,47 @@ mod tests {
         assert_eq!((e.line, e.column), (2, 15), "{e}");
         assert!(e.message.contains("${namespace}"), "{e}");
         let mesh = r#"<robot name="m"><link name="base_link"><collision><geometry><mesh filename="package://a/b.stl"/></geometry></collision></link></robot>"#;
-        assert!(footprint_from_str(mesh, "m.urdf", None).unwrap_err().message.contains("mesh"));
+        let e = footprint_from_str(mesh, "m.urdf", None).unwrap_err();
+        assert!(e.message.contains("meshes only") && e.message.contains("package://a/b.stl"), "{e}");
+        assert!(e.message.contains("link 'base_link'"), "{e}");
         let e = footprint_from_str(BOX, "r.urdf", Some("wheel")).unwrap_err();
         assert!(e.message.contains("no link 'wheel'"), "{e}");
         assert!(footprint_from_str("<robot", "bad.urdf", None).is_err());
+    }
+
+    /// A box on base_link, a lidar fixed on top and sticking out at the front, a wheel on a
+    /// continuous joint (left out) and a mesh (skipped), with base_footprint above them.
+    #[test]
+    fn fixed_links_join_the_footprint_and_moving_ones_do_not() {
+        let urdf = r#"<robot name="r">
+  <link name="base_footprint"/>
+  <joint name="fp" type="fixed"><parent link="base_footprint"/><child link="base_link"/><origin xyz="0 0 0.1"/></joint>
+  <link name="base_link">
+    <collision><geometry><box size="0.6 0.4 0.2"/></geometry></collision>
+    <collision><geometry><mesh filename="package://r/bumper.stl"/></geometry></collision>
+  </link>
+  <joint name="lidar_joint" type="fixed"><parent link="base_link"/><child link="lidar"/><origin xyz="0.35 0 0.2" rpy="0 0 1.5707963267948966"/></joint>
+  <link name="lidar"><collision><geometry><cylinder radius="0.05" length="0.05"/></geometry></collision></link>
+  <joint name="wheel_joint" type="continuous"><parent link="base_link"/><child link="wheel"/><origin xyz="0 0.3 0" rpy="1.5707963267948966 0 0"/></joint>
+  <link name="wheel"><collision><geometry><cylinder radius="0.1" length="0.05"/></geometry></collision></link>
+</robot>"#;
+        let f = footprint_from_str(urdf, "r.urdf", None).unwrap();
+        assert_eq!(f.links, ["base_link", "lidar"]);
+        // The lidar reaches x = 0.40; the wheel (y up to 0.325) is not in it.
+        let max_x = f.polygon.iter().map(|p| p.x).fold(f64::MIN, f64::max);
+        let max_y = f.polygon.iter().map(|p| p.y).fold(f64::MIN, f64::max);
+        assert!((max_x - 0.40).abs() < 1e-9 && (max_y - 0.2).abs() < 1e-9, "{max_x} {max_y}");
+        assert!((f.inscribed_radius - 0.2).abs() < 1e-9);
+        // From base_footprint the same links, the same polygon (the fixed joint is vertical).
+        let g = footprint_from_str(urdf, "r.urdf", Some("base_footprint")).unwrap();
+        assert_eq!(g.links, f.links);
+        assert!((g.circumscribed_radius - f.circumscribed_radius).abs() < 1e-12);
+        // A lying cylinder (its axis turned onto y) projects to a rectangle.
+        let lying = r#"<robot name="w"><link name="base_link"><collision><origin rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.1" length="0.05"/></geometry></collision></link></robot>"#;
+        let w = footprint_from_str(lying, "w.urdf", None).unwrap();
+        let wy = w.polygon.iter().map(|p| p.y.abs()).fold(0.0, f64::max);
+        let wx = w.polygon.iter().map(|p| p.x.abs()).fold(0.0, f64::max);
+        assert!((wx - 0.1).abs() < 1e-9 && (wy - 0.025).abs() < 1e-9, "{wx} {wy}");
     }
 
     /// Gazebo blocks, `<surface>` in a collision and unknown attributes are ignored, as urdfdom

@@ -55,8 +55,10 @@ pub struct World {
     pub spaces: Vec<(String, Built, AreaMap)>,
     /// The robot's start pose.
     pub robot: Pose2,
-    /// The robot's inflation (inscribed radius from the URDF or the given radius).
+    /// The robot's inflation (inscribed radius from the footprint).
     pub inflation: Inflation,
+    /// The robot's footprint: from the world's polygon or radius, or from the URDF.
+    pub footprint: crate::footprint::Footprint,
     /// s_E(t) at the world's `time`.
     pub state: WorldState,
     /// Every task of the file, active or not at `time` (their windows are in `timeline`).
@@ -129,23 +131,28 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
     if !r.pose.is_finite() {
         return Err(at("robot", "robot pose must be finite".into()));
     }
-    let inscribed = match (&r.urdf, r.radius) {
-        (_, Some(radius)) => {
+    let footprint = match (&r.footprint, &r.urdf, r.radius) {
+        (Some(_), _, Some(_)) => {
+            return Err(at("footprint", "give the robot a `footprint` or a `radius`, not both".into()));
+        }
+        (Some(poly), ..) => crate::footprint::Footprint::from_polygon(poly.clone(), vec!["world".into()])
+            .map_err(|e| at("footprint", format!("robot footprint: {e}")))?,
+        (None, _, Some(radius)) => {
             if !(radius.is_finite() && radius >= 0.0) {
                 return Err(at(
                     "radius",
                     format!("robot radius must be a finite number ≥ 0 of metres, got {radius}"),
                 ));
             }
-            radius
+            crate::footprint::Footprint::circle(radius)
         }
-        (Some(urdf), None) => {
-            crate::formats::urdf::read_footprint(&dir.join(urdf), r.link.as_deref())
-                .map_err(|e| at(&format!("\"{urdf}\""), format!("robot URDF: {e}")))?
-                .inscribed_radius
+        (None, Some(urdf), None) => crate::formats::urdf::read_footprint(&dir.join(urdf), r.link.as_deref())
+            .map_err(|e| at(&format!("\"{urdf}\""), format!("robot URDF: {e}")))?,
+        (None, None, None) => {
+            return Err(at("robot", "the robot needs a `urdf`, a `radius` or a `footprint`".into()));
         }
-        (None, None) => return Err(at("robot", "the robot needs a `urdf` or a `radius`".into())),
     };
+    let inscribed = footprint.inscribed_radius;
     let inflation = Inflation::new(inscribed, r.inflation_radius.max(inscribed), r.cost_scaling_factor)
         .map_err(|e| at("cost_scaling_factor", e.to_string()))?;
     // The spaces, in order (derived spaces refer to earlier grids).
@@ -375,6 +382,7 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
         spaces,
         robot: r.pose,
         inflation,
+        footprint,
         state,
         tasks: timeline.tasks().iter().map(|t| t.task.clone()).collect(),
         timeline,

@@ -280,6 +280,10 @@ pub struct RobotSpec {
     /// Inscribed radius, metres, when there is no URDF (or to override it).
     #[serde(default)]
     pub radius: Option<f64>,
+    /// Footprint polygon in the base frame, metres (nav2's `footprint`); instead of a radius
+    /// or the URDF's geometry.
+    #[serde(default)]
+    pub footprint: Option<Vec<Point2>>,
     /// Start pose.
     pub pose: Pose2,
     /// Inflation radius, metres.

@@ -180,3 +180,33 @@ fn play_refuses_bad_arguments_with_exit_2() {
         assert!(err.contains(want), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn robot_info_prints_the_footprint_and_refuses_meshes_only() {
+    let dir = scratch("robot");
+    let urdf = write(
+        &dir,
+        "r.urdf",
+        r#"<robot name="r"><link name="base_link"><collision><geometry><box size="0.8 0.5 0.3"/></geometry></collision></link></robot>"#,
+    );
+    let out = stam(&["robot", "info", &urdf, "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(v["footprint"].as_array().map(Vec::len), Some(4));
+    assert!((v["inscribed_radius"].as_f64().expect("r") - 0.25).abs() < 1e-12);
+    assert!((v["circumscribed_radius"].as_f64().expect("r") - 0.4f64.hypot(0.25)).abs() < 1e-12);
+    assert_eq!(v["links"][0], "base_link");
+    let mesh = write(
+        &dir,
+        "m.urdf",
+        r#"<robot name="m"><link name="base_link"><collision><geometry><mesh filename="package://m/base.dae"/></geometry></collision></link></robot>"#,
+    );
+    let out = stam(&["robot", "info", &mesh]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("m.urdf") && err.contains("package://m/base.dae") && err.contains("base_link"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -43,14 +43,43 @@ fn turtlebot3_urdfs() {
     let dir = crate::shared_data().join("urdf");
     // base_link: box 0.140 × 0.140 at x = −0.032 (the data README).
     let f = read_footprint(&dir.join("turtlebot3_burger.urdf"), None).expect("burger reads");
-    assert_eq!(f.link, "base_link");
+    // base_link's box and the links fixed to it (the caster, the lidar on top); the wheels turn.
+    assert_eq!(f.links, ["base_link", "caster_back_link", "base_scan"]);
     assert!((f.inscribed_radius - 0.038).abs() < 1e-9, "{f:?}");
-    assert!((f.circumscribed_radius - 0.102f64.hypot(0.07)).abs() < 1e-9, "{f:?}");
+    assert!(f.circumscribed_radius >= 0.102f64.hypot(0.07) - 1e-9 && f.circumscribed_radius < 0.13, "{f:?}");
     // The namespaced one still holds xacro: rejected, never a silently wrong link name.
     let e = read_footprint(&dir.join("turtlebot3_burger_namespaced.urdf"), None).expect_err("xacro");
     assert!(e.line > 0 && e.message.contains("xacro"), "{e}");
     let e = read_footprint(&dir.join("turtlebot3_burger.urdf.xacro"), None).expect_err("xacro");
     assert!(e.message.contains("xacro"), "{e}");
+}
+
+/// The Husky is a 0.9874 × 0.5709 m rectangle: costmap_2d's radii of that polygon, not one circle.
+#[test]
+#[ignore = "reads ../shared/data"]
+fn husky_footprint_is_its_rectangle() {
+    let f = stam::formats::urdf::read_footprint(&crate::shared_data().join("urdf/husky.urdf"), None)
+        .expect("husky");
+    assert_eq!(f.polygon.len(), 4, "{f:?}");
+    let (xs, ys): (Vec<f64>, Vec<f64>) = f.polygon.iter().map(|p| (p.x, p.y)).unzip();
+    let span =
+        |v: &[f64]| v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min);
+    assert!((span(&xs) - 0.9874).abs() < 1e-9 && (span(&ys) - 0.5709).abs() < 1e-9, "{f:?}");
+    assert!((f.inscribed_radius - 0.5709 / 2.0).abs() < 1e-9);
+    assert!((f.circumscribed_radius - 0.4937f64.hypot(0.28545)).abs() < 1e-9);
+    assert_eq!(f.links[0], "base_link");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
+        .args([
+            "robot",
+            "info",
+            crate::shared_data().join("urdf/husky.urdf").to_str().expect("utf8"),
+            "--json",
+        ])
+        .output()
+        .expect("runs");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(v["footprint"].as_array().map(Vec::len), Some(4));
+    assert!((v["inscribed_radius"].as_f64().expect("r") - 0.28545).abs() < 1e-9);
 }
 
 #[test]

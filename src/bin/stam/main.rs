@@ -100,6 +100,11 @@ enum Command {
         #[command(subcommand)]
         command: experiment::ExperimentCommand,
     },
+    /// Robot descriptions (URDF).
+    Robot {
+        #[command(subcommand)]
+        command: RobotCommand,
+    },
     /// Occupancy maps in the ROS map_server format.
     Map {
         #[command(subcommand)]
@@ -116,6 +121,23 @@ enum Command {
     Learn {
         #[command(subcommand)]
         command: LearnCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum RobotCommand {
+    /// The footprint polygon (collision geometry of the base link and the links fixed to it,
+    /// projected on the floor) and its inscribed and circumscribed radii, as costmap_2d derives
+    /// them.
+    Info {
+        /// The URDF file (xacro expanded).
+        urdf: PathBuf,
+        /// The base link (default: base_link, else base_footprint).
+        #[arg(long)]
+        link: Option<String>,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
     },
 }
 
@@ -229,6 +251,25 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 }
             }
             Ok(if report.matched == report.problems { ExitCode::SUCCESS } else { ExitCode::from(1) })
+        }
+        Command::Robot { command: RobotCommand::Info { urdf, link, json } } => {
+            let f = stam::formats::urdf::read_footprint(&urdf, link.as_deref()).map_err(bad_at)?;
+            if json {
+                let polygon: Vec<[f64; 2]> = f.polygon.iter().map(|p| [p.x, p.y]).collect();
+                let v = serde_json::json!({
+                    "file": urdf, "footprint": polygon, "inscribed_radius": f.inscribed_radius,
+                    "circumscribed_radius": f.circumscribed_radius, "links": f.links,
+                });
+                say!("{}", serde_json::to_string_pretty(&v)?)?;
+            } else {
+                let pts: Vec<String> =
+                    f.polygon.iter().map(|p| format!("[{:.4}, {:.4}]", p.x, p.y)).collect();
+                say!("links                 {}", f.links.join(", "))?;
+                say!("footprint             [{}]", pts.join(", "))?;
+                say!("inscribed_radius      {:.4} m", f.inscribed_radius)?;
+                say!("circumscribed_radius  {:.4} m", f.circumscribed_radius)?;
+            }
+            Ok(ExitCode::SUCCESS)
         }
         Command::Learn { command } => learn::learn(command),
         Command::Temporal { command } => temporal::run(command),

@@ -133,13 +133,16 @@ fn fit_all(series: BTreeMap<String, Vec<(f64, f64)>>, f: &FitArgs, source: Strin
                 let last = obs.last().map_or(0.0, |o| o.0);
                 let cut = obs.partition_point(|o| o.0 <= last - days * 86_400.0);
                 if cut == 0 {
-                    return Err(bad(format!("{source}: area '{area}': --hold-out-days {days} leaves nothing to fit")));
+                    return Err(bad(format!(
+                        "{source}: area '{area}': --hold-out-days {days} leaves nothing to fit"
+                    )));
                 }
                 obs.split_at(cut)
             }
             None => (&obs[..], &obs[..0]),
         };
-        let m = TemporalModel::fit(grid, f.order, train).map_err(|e| bad(format!("{source}: area '{area}': {e}")))?;
+        let m = TemporalModel::fit(grid, f.order, train)
+            .map_err(|e| bad(format!("{source}: area '{area}': {e}")))?;
         if !test.is_empty() {
             let (times, states) = test.iter().copied().unzip();
             let e = evaluate(&m, &[HeldOut { name: area.clone(), times, states }]);
@@ -195,7 +198,14 @@ fn fit_all(series: BTreeMap<String, Vec<(f64, f64)>>, f: &FitArgs, source: Strin
         }
         if !held_out.is_empty() {
             say!("held out: the last {} days of every area", f.hold_out_days.unwrap_or_default())?;
-            say!("{:<20} {:>8} {:>16} {:>16} {:>16}", "area", "obs", "FreMEn mse/auc", "mean mse/auc", "hist. mse/auc")?;
+            say!(
+                "{:<20} {:>8} {:>16} {:>16} {:>16}",
+                "area",
+                "obs",
+                "FreMEn mse/auc",
+                "mean mse/auc",
+                "hist. mse/auc"
+            )?;
             let fmt = |s: stam::temporal::Scores| {
                 format!("{:.4}/{}", s.mse, s.auc.map_or("  –  ".into(), |a| format!("{a:.3}")))
             };
