@@ -133,7 +133,7 @@ impl Evaluator for Eval {
 /// The density at every area: row by row on a grid, area by area elsewhere.
 fn densities(density: &Gmm, space: &dyn Space) -> Result<Vec<f64>, AffordanceError> {
     let bad = |e: crate::learn::LearnError| AffordanceError::Learned(e.to_string());
-    if let Some(g) = space.as_grid() {
+    if let Some(g) = space.as_grid().filter(|g| g.yaw() == 0.0) {
         let spec = GridSpec {
             x_min: g.origin().x,
             y_min: g.origin().y,

@@ -2,17 +2,21 @@
 //!
 //! The YAML names the image (relative to the YAML), the resolution, the origin (the pose of the
 //! **lower-left** pixel), `negate` and the two thresholds; `mode` defaults to `trinary`. For each
-//! pixel, p = value / 255 (in f32, as nav2), occupancy = 1 − p (p with `negate`), and the cell is
-//! occupied if occupancy ≥ `occupied_thresh`, free if occupancy ≤ `free_thresh` (applied last),
-//! unknown otherwise. Image row 0 is the top of the map, so it becomes grid row height − 1.
+//! pixel, shade = value / max (in f64, as nav2's `loadMapFromFile`), occupancy = 1 − shade (shade
+//! with `negate`), and the cell is occupied if occupancy > `occupied_thresh`, free if occupancy
+//! < `free_thresh`, unknown otherwise. Image row 0 is the top of the map, so it becomes grid row
+//! height − 1.
 //!
-//! `scale` mode: between the thresholds a cell is traversable with the cost
-//! 99·(occupancy − free_thresh)/(occupied_thresh − free_thresh), divided by 100 (nav2's 0–99 scale in
-//! stam's [0, 1)). `raw` mode: the pixel value is the occupancy value, 0 free, 1–99 a cost (÷100),
-//! 100 occupied, above 100 unknown (255 is nav2's −1).
+//! `scale` mode: a pixel that is not opaque is unknown; between the thresholds a cell is
+//! traversable with the cost rint(100·(occupancy − free_thresh)/(occupied_thresh − free_thresh))
+//! / 100 (nav2's 0–100 scale in stam's [0, 1); 100 is occupied). `raw` mode: round(255·shade) is
+//! the occupancy value, 0 free, 1–99 a cost (÷100), 100 occupied, above 100 unknown.
 //!
-//! Read: binary (`P5`) and plain (`P2`) PGM with comments, 8 or 16 bits. Not read, with a clear
-//! error: a rotated origin, other image formats.
+//! Read: binary (`P5`) and plain (`P2`) PGM with comments, 8 or 16 bits (our own reader); PNG
+//! in every colour type (grey, grey + alpha, RGB, RGBA, palette; 8 or 16 bits), BMP and JPEG
+//! through the `image` crate. Colour channels are averaged to grey, and in `trinary` mode the
+//! alpha joins the mean, as map_io does. The origin's yaw rotates the grid's frame about the
+//! origin ([`GridSpace::with_yaw`]); [`write`] writes it back.
 
 use super::{FormatError, from_yaml, write_atomically};
 use crate::geom::Point2;
@@ -79,8 +83,11 @@ pub struct Counts {
     pub width: usize,
     /// Height in cells.
     pub height: usize,
-    /// Free cells.
+    /// Free cells with no cost.
     pub free: usize,
+    /// Traversable cells with a cost in (0, 1) (`scale` and `raw` maps): neither free nor
+    /// occupied.
+    pub scaled: usize,
     /// Occupied cells.
     pub occupied: usize,
     /// Unknown cells.
@@ -90,10 +97,13 @@ pub struct Counts {
 /// Counts the cells of a grid by state.
 pub fn counts(grid: &GridSpace) -> Counts {
     let c = |s: Occupancy| grid.cells().iter().filter(|&&x| x == s).count();
+    let scaled =
+        (0..grid.len()).filter(|&a| grid.cells()[a] == Occupancy::Free && grid.static_cost(a) > 0.0).count();
     Counts {
         width: grid.width(),
         height: grid.height(),
-        free: c(Occupancy::Free),
+        free: c(Occupancy::Free) - scaled,
+        scaled,
         occupied: c(Occupancy::Occupied),
         unknown: c(Occupancy::Unknown),
     }
@@ -115,22 +125,10 @@ pub fn read(yaml_path: &Path, unknown: UnknownPolicy) -> Result<RosMap, FormatEr
     if yaml.origin.len() != 3 || yaml.origin.iter().any(|v| !v.is_finite()) {
         return Err(bad(format!("origin must be [x, y, yaw] of finite numbers, got {:?}", yaml.origin)));
     }
-    if yaml.origin[2] != 0.0 {
-        return Err(bad(format!(
-            "origin yaw {} is not supported: stam's grid is axis-aligned",
-            yaml.origin[2]
-        )));
-    }
     for (what, v) in [("occupied_thresh", yaml.occupied_thresh), ("free_thresh", yaml.free_thresh)] {
         if !(0.0..=1.0).contains(&v) {
             return Err(bad(format!("{what} must be in [0, 1], got {v}")));
         }
-    }
-    #[derive(PartialEq)]
-    enum Mode {
-        Trinary,
-        Scale,
-        Raw,
     }
     let mode = match yaml.mode.as_deref() {
         None | Some("trinary") => Mode::Trinary,
@@ -143,52 +141,134 @@ pub fn read(yaml_path: &Path, unknown: UnknownPolicy) -> Result<RosMap, FormatEr
     let bytes = std::fs::read(&image).map_err(|e| {
         FormatError::new(&file, format!("image '{}' (resolved to {}): {e}", yaml.image, image.display()))
     })?;
-    let pgm = parse_pgm(&bytes, &image.display().to_string())?;
-    let (w, h) = (pgm.width, pgm.height);
-    let occ_t = yaml.occupied_thresh as f32;
-    let free_t = yaml.free_thresh as f32;
+    let pixels = decode_image(&bytes, &image.display().to_string())?;
+    let (w, h) = (pixels.width, pixels.height);
+    let (occ_t, free_t) = (yaml.occupied_thresh, yaml.free_thresh);
     let negate = yaml.negate.on();
     let mut cells = vec![Occupancy::Unknown; w * h];
     let mut costs = vec![0.0f32; w * h];
     for r in 0..h {
         let j = h - 1 - r;
         for i in 0..w {
-            let v = pgm.pixels[r * w + i];
+            let px = pixels.at(r * w + i);
             let a = j * w + i;
-            if mode == Mode::Raw {
-                cells[a] = match v {
-                    0 => Occupancy::Free,
-                    1..=99 => {
-                        costs[a] = v as f32 / 100.0;
-                        Occupancy::Free
-                    }
-                    100 => Occupancy::Occupied,
-                    _ => Occupancy::Unknown,
-                };
-                continue;
-            }
-            let p = v as f32 / pgm.maxval as f32;
-            let occ = if negate { p } else { 1.0 - p };
-            let mut c = Occupancy::Unknown;
-            if occ >= occ_t {
-                c = Occupancy::Occupied;
-            } else if mode == Mode::Scale && occ > free_t {
-                c = Occupancy::Free;
-                costs[a] = (99.0 * (occ - free_t) / (occ_t - free_t)).floor() / 100.0;
-            }
-            if occ <= free_t {
-                c = Occupancy::Free;
-            }
+            let (c, cost) = classify(px, &mode, occ_t, free_t, negate);
             cells[a] = c;
+            costs[a] = cost;
         }
     }
     let mut grid =
         GridSpace::new(w, h, yaml.resolution, Point2::new(yaml.origin[0], yaml.origin[1]), cells, unknown)
+            .map_err(|e| bad(e.to_string()))?
+            .with_yaw(yaml.origin[2])
             .map_err(|e| bad(e.to_string()))?;
     if mode != Mode::Trinary {
         grid = grid.with_costs(costs).map_err(|e| bad(e.to_string()))?;
     }
     Ok(RosMap { grid, yaml, image })
+}
+
+/// The interpretation of pixel values (`mode` in the YAML).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    Trinary,
+    Scale,
+    Raw,
+}
+
+/// One pixel as map_io sees it: the mean of its colour channels, its alpha, in [0, 1].
+#[derive(Debug, Clone, Copy)]
+struct Pixel {
+    /// (R + G + B) / 3.
+    colour: f64,
+    /// Alpha (1 = opaque); `None` for an image without an alpha channel.
+    alpha: Option<f64>,
+}
+
+/// A decoded map image, row 0 at the top.
+struct Pixels {
+    width: usize,
+    height: usize,
+    /// Per pixel: colour mean and alpha as 16-bit values (or the PGM's own scale).
+    colour: Vec<u16>,
+    alpha: Option<Vec<u16>>,
+    max: f64,
+}
+
+impl Pixels {
+    fn at(&self, k: usize) -> Pixel {
+        Pixel {
+            colour: self.colour[k] as f64 / self.max,
+            alpha: self.alpha.as_ref().map(|a| a[k] as f64 / self.max),
+        }
+    }
+}
+
+/// Decodes a PGM (with our own reader: 8 and 16 bits, plain and binary, precise errors) or,
+/// through the `image` crate, a PNG (grey, grey + alpha, RGB, RGBA, palette; 8 or 16 bits), BMP
+/// or JPEG. Colour is averaged to grey as map_io averages it.
+fn decode_image(bytes: &[u8], file: &str) -> Result<Pixels, FormatError> {
+    if bytes.starts_with(b"P5") || bytes.starts_with(b"P2") {
+        let pgm = parse_pgm(bytes, file)?;
+        return Ok(Pixels {
+            width: pgm.width,
+            height: pgm.height,
+            colour: pgm.pixels,
+            alpha: None,
+            max: pgm.maxval as f64,
+        });
+    }
+    let img = image::load_from_memory(bytes).map_err(|e| {
+        FormatError::new(file, format!("cannot read the map image ({e}); expected PGM, PNG, BMP or JPEG"))
+    })?;
+    let has_alpha = img.color().has_alpha();
+    let rgba = img.to_rgba16();
+    let (width, height) = (rgba.width() as usize, rgba.height() as usize);
+    let mut colour = Vec::with_capacity(width * height);
+    let mut alpha = Vec::with_capacity(if has_alpha { width * height } else { 0 });
+    for p in rgba.pixels() {
+        let [r, g, b, a] = p.0;
+        // The mean of three 16-bit values, kept exact enough: (r + g + b) / 3 rounds by at most
+        // 1/3 of a 16-bit step, far below one step of an 8-bit image.
+        colour.push(((r as u32 + g as u32 + b as u32 + 1) / 3) as u16);
+        if has_alpha {
+            alpha.push(a);
+        }
+    }
+    if width == 0 || height == 0 {
+        return Err(FormatError::new(file, "the map image has no pixel"));
+    }
+    Ok(Pixels { width, height, colour, alpha: has_alpha.then_some(alpha), max: 65535.0 })
+}
+
+/// A pixel's cell and cost, as nav2's `map_io` (`loadMapFromFile`) decides it: in `trinary`
+/// mode the alpha joins the colour channels in the mean; occupied when occupancy > occupied_thresh,
+/// free when < free_thresh, else unknown. In `scale` mode a pixel that is not opaque is
+/// unknown, and between the thresholds the cell is traversable with the cost
+/// rint(100·(occ − free)/(occupied − free)) / 100. In `raw` mode round(255·shade) in 0..=100 is
+/// the value itself.
+fn classify(px: Pixel, mode: &Mode, occ_t: f64, free_t: f64, negate: bool) -> (Occupancy, f32) {
+    let shade = match (mode, px.alpha) {
+        (Mode::Trinary, Some(a)) => (3.0 * px.colour + a) / 4.0,
+        _ => px.colour,
+    };
+    let occ = if negate { shade } else { 1.0 - shade };
+    match mode {
+        Mode::Raw => match (shade * 255.0).round() {
+            0.0 => (Occupancy::Free, 0.0),
+            v if (1.0..100.0).contains(&v) => (Occupancy::Free, (v / 100.0) as f32),
+            100.0 => (Occupancy::Occupied, 0.0),
+            _ => (Occupancy::Unknown, 0.0),
+        },
+        Mode::Scale if px.alpha.is_some_and(|a| a < 1.0) => (Occupancy::Unknown, 0.0),
+        _ if occ > occ_t => (Occupancy::Occupied, 0.0),
+        _ if occ < free_t => (Occupancy::Free, 0.0),
+        Mode::Trinary => (Occupancy::Unknown, 0.0),
+        Mode::Scale => match (100.0 * (occ - free_t) / (occ_t - free_t)).round_ties_even() {
+            v if v >= 100.0 => (Occupancy::Occupied, 0.0),
+            v => (Occupancy::Free, (v.max(0.0) / 100.0) as f32),
+        },
+    }
 }
 
 struct Pgm {
@@ -223,9 +303,7 @@ fn parse_pgm(b: &[u8], file: &str) -> Result<Pgm, FormatError> {
     };
     let magic = token(&mut pos).ok_or_else(|| bad("empty file; expected a PGM image (P5 or P2)".into()))?;
     if magic != "P5" && magic != "P2" {
-        return Err(bad(format!(
-            "'{magic}' is not a PGM image (expected P5 or P2); convert the map image to PGM"
-        )));
+        return Err(bad(format!("'{magic}' is not a PGM image (expected P5 or P2)")));
     }
     let num = |what: &str, pos: &mut usize| -> Result<u32, FormatError> {
         let t = token(pos).ok_or_else(|| bad(format!("header ends before the {what}")))?;
@@ -300,10 +378,11 @@ pub fn write(yaml_path: &Path, grid: &GridSpace, values: &[f32]) -> Result<(), F
     }
     let o = grid.origin();
     let yaml = format!(
-        "image: {image_name}\nmode: trinary\nresolution: {}\norigin: [{}, {}, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n",
+        "image: {image_name}\nmode: trinary\nresolution: {}\norigin: [{}, {}, {}]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n",
         grid.resolution(),
         o.x,
-        o.y
+        o.y,
+        grid.yaw()
     );
     write_atomically(&image, &bytes)
         .map_err(|e| FormatError::new(image.display().to_string(), e.to_string()))?;
@@ -336,12 +415,15 @@ mod tests {
         assert_eq!(g.cells()[g.id(2, 0)], Occupancy::Occupied);
         let c = g.centre(g.id(0, 0));
         assert_eq!((c.x, c.y), (-0.75, 2.25));
-        assert_eq!(counts(g), Counts { width: 3, height: 2, free: 3, occupied: 2, unknown: 1 });
+        assert_eq!(counts(g), Counts { width: 3, height: 2, free: 3, scaled: 0, occupied: 2, unknown: 1 });
         // Round trip: write the free cells as 1, the rest as 0, read back.
         let v: Vec<f32> = g.cells().iter().map(|&c| if c == Occupancy::Free { 1.0 } else { 0.0 }).collect();
         write(&d.join("out.yaml"), g, &v).unwrap();
         let back = read(&d.join("out.yaml"), UnknownPolicy::Lethal).unwrap();
-        assert_eq!(counts(&back.grid), Counts { width: 3, height: 2, free: 3, occupied: 3, unknown: 0 });
+        assert_eq!(
+            counts(&back.grid),
+            Counts { width: 3, height: 2, free: 3, scaled: 0, occupied: 3, unknown: 0 }
+        );
         assert_eq!(back.grid.origin(), g.origin());
         std::fs::remove_dir_all(&d).ok();
     }
@@ -357,8 +439,8 @@ mod tests {
         let g = read(&d.join("s.yaml"), UnknownPolicy::Lethal).unwrap().grid;
         assert_eq!(g.cells()[0], Occupancy::Occupied);
         assert_eq!(g.cells()[1], Occupancy::Free);
-        // 99·(0.498 − 0.25)/(0.65 − 0.25) = 61.4 → 61 → 0.61.
-        assert!((g.static_cost(1) - 0.61).abs() < 1e-6, "{}", g.static_cost(1));
+        // nav2's map_io: rint(100·(0.498 − 0.25)/(0.65 − 0.25)) = rint(62.0) = 62 → 0.62.
+        assert!((g.static_cost(1) - 0.62).abs() < 1e-6, "{}", g.static_cost(1));
         assert_eq!((g.static_cost(2), g.static_cost(3)), (0.0, 0.0));
         // Raw: the pixel is the value.
         std::fs::write(d.join("r.pgm"), [b"P5\n4 1\n255\n".as_slice(), &[0, 40, 100, 255]].concat()).unwrap();
@@ -381,13 +463,79 @@ mod tests {
         assert!(e.message.contains("truncated"), "{e}");
         std::fs::write(d.join("m.pgm"), b"\x89PNG....").unwrap();
         let e = read(&d.join("m.yaml"), UnknownPolicy::Lethal).unwrap_err();
-        assert!(e.message.contains("not a PGM"), "{e}");
+        assert!(e.message.contains("cannot read the map image") && e.file.ends_with("m.pgm"), "{e}");
         std::fs::write(d.join("n.yaml"), "image: m.pgm\nresolution: fast\n").unwrap();
         let e = read(&d.join("n.yaml"), UnknownPolicy::Lethal).unwrap_err();
         assert!(e.line == 2, "{e}");
         std::fs::write(d.join("s.yaml"), yaml.replace("free_thresh: 0.2", "free_thresh: 0.2\nmode: fancy"))
             .unwrap();
         assert!(read(&d.join("s.yaml"), UnknownPolicy::Lethal).unwrap_err().message.contains("fancy"));
+        std::fs::remove_dir_all(&d).ok();
+    }
+
+    /// PNG maps in each colour type, decided as map_io decides them: RGB averaged, alpha in the
+    /// mean in trinary mode, non-opaque pixels unknown in scale mode.
+    #[test]
+    fn png_maps_in_every_colour_type() {
+        let d = dir("png");
+        let yaml = |img: &str, mode: &str| {
+            format!(
+                "image: {img}\nresolution: 0.5\norigin: [0.0, 0.0, 0.0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: 0\nmode: {mode}\n"
+            )
+        };
+        // Grey: black, white, 205 grey.
+        image::GrayImage::from_raw(3, 1, vec![0, 255, 205]).unwrap().save(d.join("g.png")).unwrap();
+        std::fs::write(d.join("g.yaml"), yaml("g.png", "trinary")).unwrap();
+        let g = read(&d.join("g.yaml"), UnknownPolicy::Lethal).unwrap().grid;
+        assert_eq!(g.cells(), &[Occupancy::Occupied, Occupancy::Free, Occupancy::Unknown]);
+        // RGB: pure red averages to 85/255 (occupancy 0.667 > 0.65): occupied; (250, 255, 250) free.
+        image::RgbImage::from_raw(2, 1, vec![255, 0, 0, 250, 255, 250])
+            .unwrap()
+            .save(d.join("c.png"))
+            .unwrap();
+        std::fs::write(d.join("c.yaml"), yaml("c.png", "trinary")).unwrap();
+        let g = read(&d.join("c.yaml"), UnknownPolicy::Lethal).unwrap().grid;
+        assert_eq!(g.cells(), &[Occupancy::Occupied, Occupancy::Free]);
+        // RGBA: a transparent white pixel averages (1 + 1 + 1 + 0)/4 = 0.75 (occupancy 0.25):
+        // unknown in trinary mode; in scale mode every non-opaque pixel is unknown.
+        let rgba = vec![255, 255, 255, 0, 255, 255, 255, 255, 128, 128, 128, 255, 0, 0, 0, 255];
+        image::RgbaImage::from_raw(4, 1, rgba).unwrap().save(d.join("a.png")).unwrap();
+        std::fs::write(d.join("a.yaml"), yaml("a.png", "trinary")).unwrap();
+        let g = read(&d.join("a.yaml"), UnknownPolicy::Lethal).unwrap().grid;
+        assert_eq!(
+            g.cells(),
+            &[Occupancy::Unknown, Occupancy::Free, Occupancy::Unknown, Occupancy::Occupied]
+        );
+        std::fs::write(d.join("s.yaml"), yaml("a.png", "scale")).unwrap();
+        let m = read(&d.join("s.yaml"), UnknownPolicy::Lethal).unwrap();
+        assert_eq!(m.grid.cells()[0], Occupancy::Unknown);
+        // 128: occupancy 0.498 → rint(100·(0.498 − 0.196)/(0.65 − 0.196)) = rint(66.5…) = 67.
+        assert_eq!(m.grid.cells()[2], Occupancy::Free);
+        assert!((m.grid.static_cost(2) - 0.67).abs() < 1e-6, "{}", m.grid.static_cost(2));
+        assert_eq!(
+            counts(&m.grid),
+            Counts { width: 4, height: 1, free: 1, scaled: 1, occupied: 1, unknown: 1 }
+        );
+        std::fs::remove_dir_all(&d).ok();
+    }
+
+    /// An origin yaw rotates the grid about the origin; written maps keep it.
+    #[test]
+    fn origin_yaw_rotates_the_frame() {
+        let d = dir("yaw");
+        std::fs::write(d.join("m.pgm"), [b"P5\n2 1\n255\n".as_slice(), &[254, 0]].concat()).unwrap();
+        let yaml = "image: m.pgm\nresolution: 1.0\norigin: [2.0, 3.0, 1.5707963267948966]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+        std::fs::write(d.join("m.yaml"), yaml).unwrap();
+        let g = read(&d.join("m.yaml"), UnknownPolicy::Lethal).unwrap().grid;
+        // The grid's x axis points along world +y: cell (1, 0) is centred at (2 − 0.5, 3 + 1.5).
+        let c = g.centre(g.id(1, 0));
+        assert!((c.x - 1.5).abs() < 1e-12 && (c.y - 4.5).abs() < 1e-12, "{c:?}");
+        assert_eq!(g.locate(Point2::new(1.6, 4.4)), Some(g.id(1, 0)));
+        assert_eq!(g.locate(Point2::new(2.5, 3.5)), None, "the unrotated place of cell (0, 0)");
+        write(&d.join("out.yaml"), &g, &vec![0.5; g.len()]).unwrap();
+        let back = read(&d.join("out.yaml"), UnknownPolicy::Lethal).unwrap().grid;
+        assert_eq!(back.yaw(), g.yaw());
+        assert_eq!(back.centre(1), g.centre(1));
         std::fs::remove_dir_all(&d).ok();
     }
 }

@@ -397,7 +397,10 @@ mod tests {
   <transmission name="t"><type>x</type></transmission>
 </robot>"#;
         let f = footprint_from_str(gazebo, "g.urdf", None).unwrap();
-        assert!((f.inscribed_radius - 0.2).abs() < 1e-4 && (f.circumscribed_radius - 0.2).abs() < 1e-12, "{f:?}");
+        assert!(
+            (f.inscribed_radius - 0.2).abs() < 1e-4 && (f.circumscribed_radius - 0.2).abs() < 1e-12,
+            "{f:?}"
+        );
         let e = footprint_from_str("<robot name=\"r\">\n  <link name=\"a\">\n  </robot>", "bad.urdf", None)
             .unwrap_err();
         assert!(e.message.contains("well-formed"), "{e}");

@@ -132,9 +132,8 @@ pub(super) fn draw_into<DB: DrawingBackend>(
     match built {
         Built::Grid(g) => {
             let k = (g.width().max(g.height()) as f64 / 400.0).ceil().max(1.0) as usize;
-            let res = g.resolution();
-            let o = g.origin();
             let mut cells = Vec::new();
+            let mut turned = Vec::new();
             for bj in (0..g.height()).step_by(k) {
                 for bi in (0..g.width()).step_by(k) {
                     let (mut sum, mut n, mut wall) = (0.0f32, 0usize, false);
@@ -147,12 +146,26 @@ pub(super) fn draw_into<DB: DrawingBackend>(
                         }
                     }
                     let c = if wall { RGBColor(60, 60, 60) } else { colour(sum / n as f32) };
-                    let (x0, y0) = (o.x + bi as f64 * res, o.y + bj as f64 * res);
-                    let (x1, y1) = (x0 + k as f64 * res, y0 + k as f64 * res);
-                    cells.push(Rectangle::new([(x0, y0), (x1, y1)], c.filled()));
+                    let (i0, j0) = (bi as f64, bj as f64);
+                    let (i1, j1) = (i0 + k as f64, j0 + k as f64);
+                    if g.yaw() == 0.0 {
+                        let (a, b) = (g.at_cells(i0, j0), g.at_cells(i1, j1));
+                        cells.push(Rectangle::new([(a.x, a.y), (b.x, b.y)], c.filled()));
+                    } else {
+                        // A rotated grid (map_server origin yaw): each block as its quadrilateral.
+                        let pts: Vec<(f64, f64)> = [(i0, j0), (i1, j0), (i1, j1), (i0, j1)]
+                            .iter()
+                            .map(|&(i, j)| {
+                                let p = g.at_cells(i, j);
+                                (p.x, p.y)
+                            })
+                            .collect();
+                        turned.push(Polygon::new(pts, c.filled()));
+                    }
                 }
             }
             chart.draw_series(cells).map_err(|e| err(&e))?;
+            chart.draw_series(turned).map_err(|e| err(&e))?;
         }
         Built::Rooms(r) => {
             for (a, room) in r.rooms().iter().enumerate() {

@@ -47,7 +47,7 @@ impl Floor {
     /// Distance from `p` to the map's border (0 outside the map).
     fn edge_distance(&self, p: Point2) -> f64 {
         let g = &self.grid;
-        let (res, o) = (g.resolution(), g.origin());
+        let (res, o, p) = (g.resolution(), g.origin(), g.aligned(p));
         let (fx, fy) = ((p.x - o.x) / res, (p.y - o.y) / res);
         (fx.min(fy).min(g.width() as f64 - fx).min(g.height() as f64 - fy) * res).max(0.0)
     }
@@ -71,9 +71,9 @@ impl Floor {
     /// to `reach` metres; `reach` when there is none that close.
     pub fn clearance(&self, p: Point2, reach: f64) -> f64 {
         let g = &self.grid;
-        let (res, o) = (g.resolution(), g.origin());
-        let (fx, fy) = ((p.x - o.x) / res, (p.y - o.y) / res);
         let edge = self.edge_distance(p);
+        let (res, o, p) = (g.resolution(), g.origin(), g.aligned(p));
+        let (fx, fy) = ((p.x - o.x) / res, (p.y - o.y) / res);
         if edge <= 0.0 {
             return 0.0;
         }

@@ -38,10 +38,7 @@ pub fn topo_from_grid(
         for bi in 0..bw {
             let (i0, j0) = (bi * k, bj * k);
             let (i1, j1) = ((i0 + k).min(grid.width()), (j0 + k).min(grid.height()));
-            let centre = Point2::new(
-                grid.origin().x + 0.5 * (i0 + i1) as f64 * res,
-                grid.origin().y + 0.5 * (j0 + j1) as f64 * res,
-            );
+            let centre = grid.at_cells(0.5 * (i0 + i1) as f64, 0.5 * (j0 + j1) as f64);
             let best = (j0..j1)
                 .flat_map(|j| (i0..i1).map(move |i| (i, j)))
                 .map(|(i, j)| grid.id(i, j))
@@ -50,16 +47,17 @@ pub fn topo_from_grid(
             let Some(a) = best else { continue };
             let p = grid.centre(a);
             let mut place = Place::new(format!("n{bi}_{bj}"), crate::geom::Pose2::new(p.x, p.y, 0.0), half);
-            let (lo, hi) = (
-                Point2::new(grid.origin().x + i0 as f64 * res, grid.origin().y + j0 as f64 * res),
-                Point2::new(grid.origin().x + i1 as f64 * res, grid.origin().y + j1 as f64 * res),
+            // The block's outline (rotated with the grid), relative to the place.
+            let corners = [(i0, j0), (i1, j0), (i1, j1), (i0, j1)];
+            place.influence = super::Influence::Polygon(
+                corners
+                    .iter()
+                    .map(|&(i, j)| {
+                        let q = grid.at_cells(i as f64, j as f64);
+                        Point2::new(q.x - p.x, q.y - p.y)
+                    })
+                    .collect(),
             );
-            place.influence = super::Influence::Polygon(vec![
-                Point2::new(lo.x - p.x, lo.y - p.y),
-                Point2::new(hi.x - p.x, lo.y - p.y),
-                Point2::new(hi.x - p.x, hi.y - p.y),
-                Point2::new(lo.x - p.x, hi.y - p.y),
-            ]);
             place.label = grid.label(a).map(str::to_string);
             place.cost = cost.map_or(grid.static_cost(a), |c| c[a]);
             place.properties.insert("cell".into(), a.to_string());

@@ -122,8 +122,9 @@ impl GridSpace {
             fov.size = (0, 0);
             return;
         };
-        let mut ox = (origin.x - self.origin().x) / res;
-        let mut oy = (origin.y - self.origin().y) / res;
+        let o = self.aligned(origin);
+        let mut ox = (o.x - self.origin().x) / res;
+        let mut oy = (o.y - self.origin().y) / res;
         let (mut i0, mut j0) = (i0, j0);
         if !self.passable(self.id(i0, j0))
             && let Some((i, j, x, y)) = self.free_side(i0, j0, ox, oy)

@@ -42,6 +42,9 @@ pub struct GridSpace {
     height: usize,
     resolution: f64,
     origin: Point2,
+    /// Rotation of the grid's frame about `origin` (map_server's origin yaw), radians, and its
+    /// cosine and sine.
+    yaw: (f64, f64, f64),
     cells: Vec<Occupancy>,
     /// Per cell: [`PASSABLE`], and [`CORRIDOR`] when it has exactly two moves. One byte, so the
     /// planner's corridor test reads the byte the move test just read.
@@ -106,6 +109,7 @@ impl GridSpace {
             height,
             resolution,
             origin,
+            yaw: (0.0, 1.0, 0.0),
             cells,
             flags,
             unknown,
@@ -192,6 +196,35 @@ impl GridSpace {
     pub fn origin(&self) -> Point2 {
         self.origin
     }
+    /// Rotation of the grid's frame about its origin, radians (map_server's origin yaw): cell
+    /// (i, j) is centred at origin + R(yaw)·((i + ½)·res, (j + ½)·res).
+    pub fn yaw(&self) -> f64 {
+        self.yaw.0
+    }
+    /// The same grid with its frame rotated by `yaw` about its origin.
+    pub fn with_yaw(mut self, yaw: f64) -> Result<Self, SpaceError> {
+        super::finite(|| "grid origin yaw".into(), yaw)?;
+        let (s, c) = yaw.sin_cos();
+        self.yaw = if yaw == 0.0 { (0.0, 1.0, 0.0) } else { (yaw, c, s) };
+        Ok(self)
+    }
+    /// `p` in the unrotated grid: origin + R(−yaw)·(p − origin). Every cell computation works in
+    /// this frame, where cells are axis-aligned.
+    pub(crate) fn aligned(&self, p: Point2) -> Point2 {
+        if self.yaw.0 == 0.0 {
+            return p;
+        }
+        let (c, s) = (self.yaw.1, self.yaw.2);
+        let (dx, dy) = (p.x - self.origin.x, p.y - self.origin.y);
+        Point2::new(self.origin.x + c * dx + s * dy, self.origin.y - s * dx + c * dy)
+    }
+    /// The world point at (fx, fy) cells from the origin along the grid's axes (fractional: the
+    /// corner of cell (i, j) is (i, j), its centre (i + ½, j + ½)).
+    pub fn at_cells(&self, fx: f64, fy: f64) -> Point2 {
+        let (lx, ly) = (fx * self.resolution, fy * self.resolution);
+        let (c, s) = (self.yaw.1, self.yaw.2);
+        Point2::new(self.origin.x + c * lx - s * ly, self.origin.y + s * lx + c * ly)
+    }
     /// The cells, row-major from the bottom row.
     pub fn cells(&self) -> &[Occupancy] {
         &self.cells
@@ -276,6 +309,7 @@ impl GridSpace {
 
     /// The (column, row) holding `p`, if it lies on the map.
     pub fn cell_of(&self, p: Point2) -> Option<(usize, usize)> {
+        let p = self.aligned(p);
         let fx = (p.x - self.origin.x) / self.resolution;
         let fy = (p.y - self.origin.y) / self.resolution;
         if !(fx >= 0.0 && fy >= 0.0) {
@@ -462,10 +496,7 @@ impl Space for GridSpace {
 
     fn centre(&self, a: AreaId) -> Point2 {
         let (i, j) = self.cell(a);
-        Point2::new(
-            self.origin.x + (i as f64 + 0.5) * self.resolution,
-            self.origin.y + (j as f64 + 0.5) * self.resolution,
-        )
+        self.at_cells(i as f64 + 0.5, j as f64 + 0.5)
     }
 
     fn extent(&self, _a: AreaId) -> f64 {
@@ -510,6 +541,8 @@ impl Space for GridSpace {
         let (Some((mut i, mut j)), Some(_)) = (self.cell_of(from), self.cell_of(to)) else {
             return false;
         };
+        // The walk runs in the grid's own (axis-aligned) frame.
+        let (from, to) = (self.aligned(from), self.aligned(to));
         let res = self.resolution;
         let (dx, dy) = (to.x - from.x, to.y - from.y);
         let step_i: isize = if dx > 0.0 { 1 } else { -1 };
@@ -574,6 +607,7 @@ impl Space for GridSpace {
         if radius.is_nan() || radius < 0.0 {
             return;
         }
+        let centre = self.aligned(centre);
         let res = self.resolution;
         let lo_i = ((centre.x - radius - self.origin.x) / res).floor().max(0.0) as usize;
         let lo_j = ((centre.y - radius - self.origin.y) / res).floor().max(0.0) as usize;
@@ -609,11 +643,16 @@ impl Space for GridSpace {
     }
 
     fn bounds(&self) -> (Point2, Point2) {
-        let res = self.resolution;
-        (
-            self.origin,
-            Point2::new(self.origin.x + self.width as f64 * res, self.origin.y + self.height as f64 * res),
-        )
+        let (w, h) = (self.width as f64, self.height as f64);
+        let corners =
+            [self.at_cells(0.0, 0.0), self.at_cells(w, 0.0), self.at_cells(w, h), self.at_cells(0.0, h)];
+        let lo = corners
+            .iter()
+            .fold(Point2::new(f64::INFINITY, f64::INFINITY), |a, p| Point2::new(a.x.min(p.x), a.y.min(p.y)));
+        let hi = corners.iter().fold(Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY), |a, p| {
+            Point2::new(a.x.max(p.x), a.y.max(p.y))
+        });
+        (lo, hi)
     }
 }
 
@@ -798,5 +837,49 @@ mod tests {
         g.label_polygon(&poly, "kitchen").unwrap();
         assert_eq!(g.label(g.id(0, 0)), Some("kitchen"));
         assert_eq!(g.label(g.id(3, 0)), None);
+    }
+
+    /// A grid rotated by a yaw answers every question as the unrotated grid does about the
+    /// points turned back: locate, centres, discs, line of sight, field of view.
+    #[test]
+    fn a_rotated_grid_is_the_unrotated_one_turned() {
+        let rows = ["..........", "...##.....", "...#......", "..........", "......#...", ".........."];
+        let flat = GridSpace::from_ascii(&rows, 0.5, Point2::new(1.0, -2.0), ".", "?").unwrap();
+        let yaw = 0.7;
+        let turned = flat.clone().with_yaw(yaw).unwrap();
+        let (o, (s, c)) = (flat.origin(), yaw.sin_cos());
+        // World point of the turned grid for a point of the flat one.
+        let turn = |p: Point2| {
+            let (dx, dy) = (p.x - o.x, p.y - o.y);
+            Point2::new(o.x + c * dx - s * dy, o.y + s * dx + c * dy)
+        };
+        for a in 0..flat.len() {
+            let (p, q) = (flat.centre(a), turned.centre(a));
+            assert!(turn(p).dist(q) < 1e-12);
+            assert_eq!(turned.locate(q), Some(a));
+        }
+        let mut k = 0u64;
+        let mut next = || {
+            k = k.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (k >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut fa, mut fb) = (crate::space::FieldOfView::new(), crate::space::FieldOfView::new());
+        for _ in 0..200 {
+            let p = Point2::new(1.0 + 5.0 * next(), -2.0 + 3.0 * next());
+            let q = Point2::new(1.0 + 5.0 * next(), -2.0 + 3.0 * next());
+            assert_eq!(flat.locate(p), turned.locate(turn(p)));
+            assert_eq!(flat.line_of_sight(p, q), turned.line_of_sight(turn(p), turn(q)), "{p:?} {q:?}");
+            let (mut x, mut y) = (Vec::new(), Vec::new());
+            flat.areas_within(p, 1.3, &mut x);
+            turned.areas_within(turn(p), 1.3, &mut y);
+            assert_eq!(x, y);
+            if flat.locate(p).is_some_and(|a| flat.passable(a)) {
+                flat.field_of_view(p, 4.0, &mut fa);
+                turned.field_of_view(turn(p), 4.0, &mut fb);
+                assert!((0..flat.len()).all(|a| fa.visible(a) == fb.visible(a)));
+            }
+        }
+        let (lo, hi) = turned.bounds();
+        assert!(turned.centre(0).x >= lo.x && turned.centre(flat.len() - 1).y <= hi.y);
     }
 }

@@ -14,7 +14,11 @@ fn nav2_maps_have_the_readme_counts() {
         ("warehouse", 1006, 1674, 1422292, 30951, 230801),
     ] {
         let m = read(&dir.join(format!("{name}.yaml")), UnknownPolicy::Lethal).expect("map reads");
-        assert_eq!(counts(&m.grid), Counts { width: w, height: h, free, occupied, unknown }, "{name}");
+        assert_eq!(
+            counts(&m.grid),
+            Counts { width: w, height: h, free, scaled: 0, occupied, unknown },
+            "{name}"
+        );
     }
 }
 
@@ -133,4 +137,34 @@ fn nav2_route_graphs_sit_on_free_cells() {
         let path = astar.plan(&g, &stam::plan::PlanRequest::shortest(0, g.len() - 1)).expect("plans");
         assert!(path.is_some(), "{name}: first and last node connected");
     }
+}
+
+/// nav2's own test map: a PNG with an origin yaw of 1 rad. nav2's test expects 71 free and 29
+/// occupied cells (`nav2_map_server/test/test_constants.cpp`).
+#[test]
+#[ignore = "reads ../shared/data"]
+fn nav2_testmap_png_with_a_yaw() {
+    use stam::formats::rosmap::{Counts, counts, read};
+    use stam::space::Space;
+    let m = read(&crate::shared_data().join("rosmaps/nav2/testmap.yaml"), stam::space::UnknownPolicy::Lethal)
+        .expect("testmap");
+    assert_eq!(
+        counts(&m.grid),
+        Counts { width: 10, height: 10, free: 71, scaled: 0, occupied: 29, unknown: 0 }
+    );
+    assert_eq!(m.grid.yaw(), 1.0);
+    // Cell (0, 0)'s centre is the origin plus R(1 rad)·(0.05, 0.05).
+    let c = m.grid.centre(0);
+    let (s, co) = 1.0f64.sin_cos();
+    assert!(
+        (c.x - (2.0 + 0.05 * co - 0.05 * s)).abs() < 1e-12
+            && (c.y - (3.0 + 0.05 * s + 0.05 * co)).abs() < 1e-12
+    );
+    assert_eq!(m.grid.locate(c), Some(0));
+    // The speed mask (mode: scale) keeps its costs apart from free cells.
+    let mask =
+        read(&crate::shared_data().join("rosmaps/nav2/speed_mask.yaml"), stam::space::UnknownPolicy::Lethal)
+            .expect("mask");
+    let k = counts(&mask.grid);
+    assert!(k.scaled > 0 && k.free > 0 && k.free + k.scaled + k.occupied + k.unknown == 384 * 384, "{k:?}");
 }

@@ -320,22 +320,30 @@ fn run(cli: Cli) -> Result<ExitCode> {
             if json {
                 let v = serde_json::json!({
                     "map": map.display().to_string(), "image": m.image.display().to_string(),
-                    "width": c.width, "height": c.height, "resolution": res, "origin": [o.x, o.y],
-                    "free": c.free, "occupied": c.occupied, "unknown": c.unknown,
+                    "width": c.width, "height": c.height, "resolution": res, "origin": [o.x, o.y, m.grid.yaw()],
+                    "mode": m.yaml.mode.clone().unwrap_or_else(|| "trinary".into()),
+                    "free": c.free, "scaled": c.scaled, "occupied": c.occupied, "unknown": c.unknown,
                 });
                 say!("{}", serde_json::to_string_pretty(&v)?)?;
             } else {
                 say!(
-                    "{}: {}×{} cells at {res} m ({:.2} m × {:.2} m), origin ({}, {})",
+                    "{}: {}×{} cells at {res} m ({:.2} m × {:.2} m), origin ({}, {}, yaw {})",
                     map.display(),
                     c.width,
                     c.height,
                     c.width as f64 * res,
                     c.height as f64 * res,
                     o.x,
-                    o.y
+                    o.y,
+                    m.grid.yaw()
                 )?;
-                say!("free {}   occupied {}   unknown {}", c.free, c.occupied, c.unknown)?;
+                say!(
+                    "free {}   scaled cost {}   occupied {}   unknown {}",
+                    c.free,
+                    c.scaled,
+                    c.occupied,
+                    c.unknown
+                )?;
             }
             Ok(ExitCode::SUCCESS)
         }
