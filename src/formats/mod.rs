@@ -10,6 +10,7 @@
 //!
 //! [`write_atomically`] serves every file stam writes: a temporary file, then a rename.
 
+pub mod bag;
 pub mod geojson;
 pub mod rosmap;
 pub mod tmap;

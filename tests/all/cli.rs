@@ -210,3 +210,41 @@ fn robot_info_prints_the_footprint_and_refuses_meshes_only() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `stam run --bag` writes an MCAP file as rosbag2 records it; read back with the mcap crate,
+/// its composed A_E decodes to the run's own map (0–100).
+#[test]
+fn run_writes_a_ros2_bag_that_reads_back() {
+    let dir = scratch("bag");
+    let bag = dir.join("office.mcap");
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let world = root.join("worlds/office.ron");
+    let out = stam(&["run", world.to_str().expect("utf8"), "--bag", bag.to_str().expect("utf8")]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let bytes = std::fs::read(&bag).expect("bag");
+    let grids = stam::formats::bag::read_grids(&bytes, "/stam/follow_visitor/composed").expect("decodes");
+    assert_eq!(grids.len(), 1);
+    let g = &grids[0];
+    let w = stam::world::load(&world).expect("world");
+    let o = w.tick(0, &w.state.tasks()[0]).expect("tick");
+    assert_eq!((g.info.width, g.info.height), (100, 60));
+    assert_eq!(g.header.frame_id, "map");
+    assert_eq!(g.data.len(), o.composed.len());
+    for (d, v) in g.data.iter().zip(o.composed.iter()) {
+        assert_eq!(*d, (v.clamp(0.0, 1.0) * 100.0).round() as i8);
+    }
+    // The profile and encodings rosbag2 uses.
+    let summary = mcap::Summary::read(&bytes).expect("summary").expect("a summary");
+    let topics: Vec<_> =
+        summary.channels.values().map(|c| (c.topic.clone(), c.message_encoding.clone())).collect();
+    assert!(topics.iter().all(|(_, e)| e == "cdr"));
+    assert!(topics.iter().any(|(t, _)| t == "/stam/follow_visitor/path"));
+    assert!(summary.schemas.values().all(|s| s.encoding == "ros2msg"));
+    // A world whose first space is not a grid is refused, and no file is left behind.
+    let hospital = root.join("worlds/hospital.ron");
+    let refused = dir.join("h.mcap");
+    let out = stam(&["run", hospital.to_str().expect("utf8"), "--bag", refused.to_str().expect("utf8")]);
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!refused.exists());
+    std::fs::remove_dir_all(&dir).ok();
+}

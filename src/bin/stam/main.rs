@@ -55,6 +55,11 @@ enum Command {
         /// the tracks, the tasks active then, temporal models at that time).
         #[arg(long)]
         time: Option<f64>,
+        /// Write the run to this MCAP file as rosbag2 records it (every map as a
+        /// nav_msgs/OccupancyGrid, β as a PoseStamped, the path as a Path, under
+        /// /stam/<task>/…), for `ros2 bag play`, RViz and Foxglove.
+        #[arg(long)]
+        bag: Option<PathBuf>,
         /// Print as JSON.
         #[arg(long)]
         json: bool,
@@ -293,8 +298,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
             )?;
             Ok(ExitCode::SUCCESS)
         }
-        Command::Run { world, out, time, json } => run_world(&world, out.as_deref(), time, json, false),
-        Command::Compare { world, out, time, json } => run_world(&world, out.as_deref(), time, json, true),
+        Command::Run { world, out, time, bag, json } => {
+            run_world(&world, out.as_deref(), time, bag.as_deref(), json, false)
+        }
+        Command::Compare { world, out, time, json } => {
+            run_world(&world, out.as_deref(), time, None, json, true)
+        }
         Command::Simulate { world, steps, seed, d_min, d_max, out } => {
             let w = stam::world::load(&world).map_err(bad_at)?;
             let (fw, radius) = stam::experiment::FollowingWorld::from_world(&w).map_err(bad)?;

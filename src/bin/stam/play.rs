@@ -38,6 +38,11 @@ pub struct PlayArgs {
     /// switches here.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Write every tick to this MCAP file as rosbag2 records it: A_E, the gain and the cost as
+    /// nav_msgs/OccupancyGrid, β and the robot as PoseStamped, the path as a Path, under
+    /// /stam/<task>/… (the world's first space must be a grid).
+    #[arg(long)]
+    bag: Option<PathBuf>,
     /// One JSON line per tick on stdout.
     #[arg(long)]
     json: bool,
@@ -104,6 +109,17 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
         )?),
         None => None,
     };
+    let grid = match built {
+        stam::world::Built::Grid(g) => Some(g.clone()),
+        _ => None,
+    };
+    let mut bag = match (&a.bag, &grid) {
+        (Some(p), Some(_)) => Some(stam::formats::bag::Bag::create(p).map_err(crate::bad_at)?),
+        (Some(_), None) => {
+            return Err(bad(format!("--bag writes OccupancyGrids: space '{space_name}' is not a grid")));
+        }
+        _ => None,
+    };
     let bar = indicatif::ProgressBar::new(ticks as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} ticks, {elapsed} ({eta} left)")
@@ -125,6 +141,27 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
         summary.1 += usize::from(tick.goal.is_ok());
         if a.json {
             say!("{}", line(&tick, space.len()))?;
+        }
+        if let (Some(b), Some(g)) = (bag.as_mut(), &grid) {
+            use stam::formats::bag::topic_part;
+            let root = match &tick.task {
+                Some(task) => {
+                    format!("/stam/{}_{}", topic_part(&format!("{:?}", task.kind)), topic_part(&task.target))
+                }
+                None => "/stam/idle".to_string(),
+            };
+            if k == 0 {
+                b.grid("/stam/cost", t, g, cost)?;
+            }
+            b.grid(&format!("{root}/composed"), t, g, live.maps().composed())?;
+            b.grid(&format!("{root}/gain"), t, g, live.maps().gain())?;
+            b.pose("/stam/robot", t, robot)?;
+            if let Ok(goal) = &tick.goal {
+                b.pose(&format!("{root}/goal"), t, goal.pose)?;
+            }
+            if let Some(p) = &tick.path {
+                b.path(&format!("{root}/path"), t, &crate::run::path_poses(space, &p.areas))?;
+            }
         }
         if let Some(anim) = anim.as_mut()
             && k % every == 0
@@ -152,6 +189,9 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
         bar.inc(1);
     }
     bar.finish_and_clear();
+    if let Some(b) = bag {
+        b.finish().map_err(crate::bad_at)?;
+    }
     if let Some(anim) = anim {
         anim.finish()?;
     }

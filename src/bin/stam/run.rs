@@ -47,10 +47,55 @@ fn report(
     Ok((v, out))
 }
 
+/// One tick's maps, goal and path into the bag, under `/stam/<kind>_<target>/…`.
+pub(crate) fn write_bag(
+    b: &mut stam::formats::bag::Bag,
+    w: &stam::world::World,
+    g: &stam::space::GridSpace,
+    task: &stam::state::Task,
+    o: &stam::pipeline::Outcome,
+) -> Result<()> {
+    use stam::formats::bag::topic_part;
+    let t = w.state.time();
+    let root = format!("/stam/{}_{}", topic_part(&format!("{:?}", task.kind)), topic_part(&task.target));
+    for (name, m) in &o.layers {
+        b.grid(&format!("{root}/affordance/{}", topic_part(name)), t, g, m)?;
+    }
+    b.grid(&format!("{root}/composed"), t, g, &o.composed)?;
+    b.grid(&format!("{root}/cost"), t, g, &w.spaces[0].2)?;
+    b.grid(&format!("{root}/gain"), t, g, &o.gain)?;
+    if let Ok(goal) = &o.goal {
+        b.pose(&format!("{root}/goal"), t, goal.pose)?;
+    }
+    if let Some(p) = &o.path {
+        b.path(&format!("{root}/path"), t, &path_poses(g, &p.areas))?;
+    }
+    Ok(())
+}
+
+/// The path's cells as poses, each facing the next cell.
+pub(crate) fn path_poses(space: &dyn stam::space::Space, areas: &[usize]) -> Vec<stam::geom::Pose2> {
+    let pts: Vec<_> = areas.iter().map(|&a| space.centre(a)).collect();
+    pts.iter()
+        .enumerate()
+        .map(|(k, p)| {
+            let (a, b) = if k + 1 < pts.len() {
+                (*p, pts[k + 1])
+            } else if k > 0 {
+                (pts[k - 1], *p)
+            } else {
+                (*p, *p)
+            };
+            stam::geom::Pose2::new(p.x, p.y, (b.y - a.y).atan2(b.x - a.x))
+        })
+        .collect()
+}
+
 pub fn run_world(
     path: &std::path::Path,
     out_dir: Option<&std::path::Path>,
     time: Option<f64>,
+    bag: Option<&std::path::Path>,
     json: bool,
     all_spaces: bool,
 ) -> Result<ExitCode> {
@@ -64,10 +109,25 @@ pub fn run_world(
     if active.is_empty() {
         return Err(bad(format!("no task is active at t = {} s", w.time)));
     }
+    let mut bag = match bag {
+        Some(p) => {
+            if !matches!(w.spaces[0].1, stam::world::Built::Grid(_)) {
+                return Err(bad(format!(
+                    "--bag writes OccupancyGrids: the world's first space '{}' is not a grid",
+                    w.spaces[0].0
+                )));
+            }
+            Some(stam::formats::bag::Bag::create(p).map_err(bad_at)?)
+        }
+        None => None,
+    };
     for task in &active {
         let mut outcomes = Vec::new();
         for &i in &indices {
             let (v, outcome) = report(&w, i, task)?;
+            if let (Some(b), 0, stam::world::Built::Grid(g)) = (bag.as_mut(), i, &w.spaces[i].1) {
+                write_bag(b, &w, g, task, &outcome)?;
+            }
             if let Some(dir) = out_dir {
                 std::fs::create_dir_all(dir)?;
                 let (space_name, built, cost) = &w.spaces[i];
@@ -193,6 +253,9 @@ pub fn run_world(
                 dir.display()
             )?;
         }
+    }
+    if let Some(b) = bag {
+        b.finish().map_err(bad_at)?;
     }
     Ok(ExitCode::SUCCESS)
 }

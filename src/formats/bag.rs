@@ -1,0 +1,350 @@
+//! Results back to ROS 2: an MCAP file as rosbag2 records it.
+//!
+//! Profile `ros2`; one channel per topic, message encoding `cdr`, schemas in `ros2msg` encoding
+//! (the `.msg` text of the type followed by the definitions it uses, separated as rosbag2
+//! separates them), so that `ros2 bag play`, RViz (through play) and Foxglove open it. Messages
+//! are CDR, little-endian, after the 4-byte encapsulation header `00 01 00 00`. Log and publish
+//! times are the world time in nanoseconds; headers are stamped with it, frame `map`.
+//!
+//! | what | type |
+//! | --- | --- |
+//! | each A_E^i, A_E, cost, gain | `nav_msgs/msg/OccupancyGrid`: round(100·value), −1 where unknown or NaN |
+//! | β | `geometry_msgs/msg/PoseStamped` |
+//! | the path | `nav_msgs/msg/Path` |
+//!
+//! The file is written to a temporary name and renamed by [`Bag::finish`]: a bag that was not
+//! finished never replaces the user's file. Chunks are not compressed (`mcap compress` can do it
+//! afterwards).
+
+use super::FormatError;
+use crate::geom::Pose2;
+use crate::space::{GridSpace, Occupancy};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The ROS 2 message types stam writes, as serde structs laid out field by field like their
+/// `.msg` definitions (CDR is the fields in order).
+pub mod msg {
+    use serde::{Deserialize, Serialize};
+
+    /// `builtin_interfaces/msg/Time`.
+    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+    pub struct Time {
+        /// Seconds.
+        pub sec: i32,
+        /// Nanoseconds in the second.
+        pub nanosec: u32,
+    }
+    /// `std_msgs/msg/Header`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+    pub struct Header {
+        /// The stamp.
+        pub stamp: Time,
+        /// The frame.
+        pub frame_id: String,
+    }
+    /// `geometry_msgs/msg/Point`.
+    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+    pub struct Point {
+        /// x.
+        pub x: f64,
+        /// y.
+        pub y: f64,
+        /// z.
+        pub z: f64,
+    }
+    /// `geometry_msgs/msg/Quaternion`.
+    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+    pub struct Quaternion {
+        /// x.
+        pub x: f64,
+        /// y.
+        pub y: f64,
+        /// z.
+        pub z: f64,
+        /// w.
+        pub w: f64,
+    }
+    /// `geometry_msgs/msg/Pose`.
+    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+    pub struct Pose {
+        /// Position.
+        pub position: Point,
+        /// Orientation.
+        pub orientation: Quaternion,
+    }
+    /// `geometry_msgs/msg/PoseStamped`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+    pub struct PoseStamped {
+        /// Header.
+        pub header: Header,
+        /// Pose.
+        pub pose: Pose,
+    }
+    /// `nav_msgs/msg/MapMetaData`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+    pub struct MapMetaData {
+        /// When the map was loaded.
+        pub map_load_time: Time,
+        /// Metres per cell.
+        pub resolution: f32,
+        /// Cells.
+        pub width: u32,
+        /// Cells.
+        pub height: u32,
+        /// Pose of cell (0, 0)'s lower-left corner.
+        pub origin: Pose,
+    }
+    /// `nav_msgs/msg/OccupancyGrid`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+    pub struct OccupancyGrid {
+        /// Header.
+        pub header: Header,
+        /// Geometry.
+        pub info: MapMetaData,
+        /// Row-major from cell (0, 0), 0–100, −1 unknown.
+        pub data: Vec<i8>,
+    }
+    /// `nav_msgs/msg/Path`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+    pub struct Path {
+        /// Header.
+        pub header: Header,
+        /// The poses.
+        pub poses: Vec<PoseStamped>,
+    }
+}
+
+const SEP: &str = "================================================================================\n";
+const TIME: &str = "MSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec\n";
+const HEADER: &str = "MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id\n";
+const POSE: &str = "MSG: geometry_msgs/Pose\nPoint position\nQuaternion orientation\n";
+const POINT: &str = "MSG: geometry_msgs/Point\nfloat64 x\nfloat64 y\nfloat64 z\n";
+const QUATERNION: &str =
+    "MSG: geometry_msgs/Quaternion\nfloat64 x 0\nfloat64 y 0\nfloat64 z 0\nfloat64 w 1\n";
+
+/// The `ros2msg` schema text of a type: its own fields, then every type it uses.
+fn schema(fields: &str, deps: &[&str]) -> String {
+    let mut s = fields.to_string();
+    for d in deps {
+        s.push_str(SEP);
+        s.push_str(d);
+    }
+    s
+}
+
+/// A bag being written.
+pub struct Bag {
+    path: PathBuf,
+    tmp: PathBuf,
+    writer: Option<mcap::Writer<std::io::BufWriter<std::fs::File>>>,
+    schemas: BTreeMap<&'static str, u16>,
+    channels: BTreeMap<String, (u16, u32)>,
+}
+
+fn io(path: &Path, e: impl std::fmt::Display) -> FormatError {
+    FormatError::new(path.display().to_string(), e.to_string())
+}
+
+/// `world time (s)` as a ROS time and as MCAP nanoseconds.
+fn stamp(t: f64) -> (msg::Time, u64) {
+    let t = t.max(0.0);
+    let sec = t.floor();
+    let nanosec = (((t - sec) * 1e9).round() as u32).min(999_999_999);
+    (msg::Time { sec: sec.min(i32::MAX as f64) as i32, nanosec }, (t * 1e9).round() as u64)
+}
+
+fn quaternion(yaw: f64) -> msg::Quaternion {
+    let (s, c) = (yaw / 2.0).sin_cos();
+    msg::Quaternion { x: 0.0, y: 0.0, z: s, w: c }
+}
+
+fn pose(p: Pose2) -> msg::Pose {
+    msg::Pose { position: msg::Point { x: p.x, y: p.y, z: 0.0 }, orientation: quaternion(p.heading) }
+}
+
+/// A ROS topic name from free text: letters, digits and `_`, not starting with a digit.
+pub fn topic_part(s: &str) -> String {
+    let mut t: String =
+        s.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
+    if t.is_empty() || t.starts_with(|c: char| c.is_ascii_digit()) {
+        t.insert(0, '_');
+    }
+    t
+}
+
+/// The 0–100 value of a grid cell, −1 where the map does not know.
+fn occupancy(v: f32, cell: Occupancy) -> i8 {
+    if v.is_nan() || cell == Occupancy::Unknown { -1 } else { (v.clamp(0.0, 1.0) * 100.0).round() as i8 }
+}
+
+impl Bag {
+    /// Starts a bag at `path` (written under a temporary name until [`Bag::finish`]).
+    pub fn create(path: &Path) -> Result<Self, FormatError> {
+        let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "bag".into());
+        let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+        let file = std::fs::File::create(&tmp).map_err(|e| io(path, format!("cannot create: {e}")))?;
+        let writer = mcap::WriteOptions::new()
+            .profile("ros2")
+            .library(concat!("stam ", env!("CARGO_PKG_VERSION")))
+            .compression(None)
+            .create(std::io::BufWriter::new(file))
+            .map_err(|e| io(path, e))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            tmp,
+            writer: Some(writer),
+            schemas: BTreeMap::new(),
+            channels: BTreeMap::new(),
+        })
+    }
+
+    fn channel(
+        &mut self,
+        topic: &str,
+        type_name: &'static str,
+        text: fn() -> String,
+    ) -> Result<(u16, u32), FormatError> {
+        if let Some(&(id, seq)) = self.channels.get(topic) {
+            self.channels.insert(topic.to_string(), (id, seq + 1));
+            return Ok((id, seq + 1));
+        }
+        let path = self.path.clone();
+        let w = self.writer.as_mut().ok_or_else(|| io(&path, "the bag is finished"))?;
+        let schema_id = match self.schemas.get(type_name) {
+            Some(&id) => id,
+            None => {
+                let id = w.add_schema(type_name, "ros2msg", text().as_bytes()).map_err(|e| io(&path, e))?;
+                self.schemas.insert(type_name, id);
+                id
+            }
+        };
+        let id = w.add_channel(schema_id, topic, "cdr", &BTreeMap::new()).map_err(|e| io(&path, e))?;
+        self.channels.insert(topic.to_string(), (id, 0));
+        Ok((id, 0))
+    }
+
+    fn write<T: Serialize>(
+        &mut self,
+        topic: &str,
+        ty: &'static str,
+        text: fn() -> String,
+        t: f64,
+        m: &T,
+    ) -> Result<(), FormatError> {
+        let (channel_id, sequence) = self.channel(topic, ty, text)?;
+        let mut data = vec![0x00, 0x01, 0x00, 0x00]; // CDR, little-endian
+        data.extend(cdr_encoding::to_vec::<T, byteorder::LittleEndian>(m).map_err(|e| io(&self.path, e))?);
+        let (_, ns) = stamp(t);
+        let header = mcap::records::MessageHeader { channel_id, sequence, log_time: ns, publish_time: ns };
+        let path = self.path.clone();
+        let w = self.writer.as_mut().ok_or_else(|| io(&path, "the bag is finished"))?;
+        w.write_to_known_channel(&header, &data).map_err(|e| io(&path, e))
+    }
+
+    /// Writes `values` (one per cell, in [0, 1]; NaN unknown) over `grid` as an OccupancyGrid.
+    pub fn grid(&mut self, topic: &str, t: f64, grid: &GridSpace, values: &[f32]) -> Result<(), FormatError> {
+        let (time, _) = stamp(t);
+        let o = grid.origin();
+        let m = msg::OccupancyGrid {
+            header: msg::Header { stamp: time, frame_id: "map".into() },
+            info: msg::MapMetaData {
+                map_load_time: time,
+                resolution: grid.resolution() as f32,
+                width: grid.width() as u32,
+                height: grid.height() as u32,
+                origin: pose(Pose2::new(o.x, o.y, grid.yaw())),
+            },
+            data: values.iter().zip(grid.cells()).map(|(&v, &c)| occupancy(v, c)).collect(),
+        };
+        fn text() -> String {
+            schema(
+                "std_msgs/Header header\nMapMetaData info\nint8[] data\n",
+                &[
+                    HEADER,
+                    TIME,
+                    "MSG: nav_msgs/MapMetaData\nbuiltin_interfaces/Time map_load_time\nfloat32 resolution\nuint32 width\nuint32 height\ngeometry_msgs/Pose origin\n",
+                    POSE,
+                    POINT,
+                    QUATERNION,
+                ],
+            )
+        }
+        self.write(topic, "nav_msgs/msg/OccupancyGrid", text, t, &m)
+    }
+
+    /// Writes a pose as a PoseStamped.
+    pub fn pose(&mut self, topic: &str, t: f64, p: Pose2) -> Result<(), FormatError> {
+        let (time, _) = stamp(t);
+        let m =
+            msg::PoseStamped { header: msg::Header { stamp: time, frame_id: "map".into() }, pose: pose(p) };
+        self.write(topic, "geometry_msgs/msg/PoseStamped", pose_stamped_text, t, &m)
+    }
+
+    /// Writes a path (poses along it) as a Path.
+    pub fn path(&mut self, topic: &str, t: f64, poses: &[Pose2]) -> Result<(), FormatError> {
+        let (time, _) = stamp(t);
+        let header = msg::Header { stamp: time, frame_id: "map".into() };
+        let m = msg::Path {
+            header: header.clone(),
+            poses: poses
+                .iter()
+                .map(|&p| msg::PoseStamped { header: header.clone(), pose: pose(p) })
+                .collect(),
+        };
+        fn text() -> String {
+            let ps = format!(
+                "MSG: geometry_msgs/PoseStamped\n{}",
+                pose_stamped_text().split(SEP).next().unwrap_or_default()
+            );
+            schema(
+                "std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n",
+                &[HEADER, TIME, &ps, POSE, POINT, QUATERNION],
+            )
+        }
+        self.write(topic, "nav_msgs/msg/Path", text, t, &m)
+    }
+
+    /// Finishes the file (its summary and index) and moves it to its name.
+    pub fn finish(mut self) -> Result<(), FormatError> {
+        let path = self.path.clone();
+        let mut w = self.writer.take().ok_or_else(|| io(&path, "the bag is finished"))?;
+        w.finish().map_err(|e| io(&path, e))?;
+        let file = w.into_inner().into_inner().map_err(|e| io(&path, e.error()))?;
+        file.sync_all().map_err(|e| io(&path, e))?;
+        std::fs::rename(&self.tmp, &path).map_err(|e| io(&path, format!("cannot write: {e}")))
+    }
+}
+
+fn pose_stamped_text() -> String {
+    schema("std_msgs/Header header\nPose pose\n", &[HEADER, TIME, POSE, POINT, QUATERNION])
+}
+
+impl Drop for Bag {
+    /// An unfinished bag leaves no file behind.
+    fn drop(&mut self) {
+        if self.writer.is_some() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+/// Reads back every OccupancyGrid of topic `topic` in a bag (for tests and checks).
+pub fn read_grids(bytes: &[u8], topic: &str) -> Result<Vec<msg::OccupancyGrid>, String> {
+    let mut out = Vec::new();
+    for m in mcap::MessageStream::new(bytes).map_err(|e| e.to_string())? {
+        let m = m.map_err(|e| e.to_string())?;
+        if m.channel.topic != topic {
+            continue;
+        }
+        if m.data.len() < 4 || m.data[..2] != [0x00, 0x01] {
+            return Err(format!("{topic}: not little-endian CDR"));
+        }
+        let (g, _) = cdr_encoding::from_bytes::<msg::OccupancyGrid, byteorder::LittleEndian>(&m.data[4..])
+            .map_err(|e| e.to_string())?;
+        out.push(g);
+    }
+    Ok(out)
+}
