@@ -65,6 +65,11 @@ pub fn parse_map(text: &str, path: &Path) -> Result<GridSpace, MovingAiError> {
     let height = num(header("height")?, 2, "height")?;
     let width = num(header("width")?, 3, "width")?;
     header("map")?;
+    // Every cell is a character of the file: a header larger than the file is refused before
+    // anything is allocated.
+    if width.checked_mul(height).is_none_or(|n| n > text.len()) {
+        return Err(err(path, 2, format!("a {height} × {width} map needs more cells than the file holds")));
+    }
     let mut cells = vec![Occupancy::Occupied; width * height];
     let mut rows = 0;
     for (i, l) in lines {

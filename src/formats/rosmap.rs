@@ -114,8 +114,20 @@ pub fn read(yaml_path: &Path, unknown: UnknownPolicy) -> Result<RosMap, FormatEr
     let file = yaml_path.display().to_string();
     let text = std::fs::read_to_string(yaml_path)
         .map_err(|e| FormatError::new(&file, format!("cannot read: {e}")))?;
-    let yaml: MapYaml = from_yaml(&text, &file)?;
-    let bad = |m: String| FormatError::new(&file, m);
+    let yaml = parse_yaml(&text, &file)?;
+    let dir = yaml_path.parent().unwrap_or(Path::new("."));
+    let image = dir.join(&yaml.image);
+    let bytes = std::fs::read(&image).map_err(|e| {
+        FormatError::new(&file, format!("image '{}' (resolved to {}): {e}", yaml.image, image.display()))
+    })?;
+    let grid = grid_from_image(&yaml, &bytes, &image.display().to_string(), unknown)?;
+    Ok(RosMap { grid, yaml, image })
+}
+
+/// Parses and checks a map_server YAML (resolution, origin, thresholds, mode); `file` names it.
+pub fn parse_yaml(text: &str, file: &str) -> Result<MapYaml, FormatError> {
+    let yaml: MapYaml = from_yaml(text, file)?;
+    let bad = |m: String| FormatError::new(file, m);
     if !(yaml.resolution.is_finite() && yaml.resolution > 0.0) {
         return Err(bad(format!(
             "resolution must be a positive number of metres per pixel, got {}",
@@ -130,18 +142,29 @@ pub fn read(yaml_path: &Path, unknown: UnknownPolicy) -> Result<RosMap, FormatEr
             return Err(bad(format!("{what} must be in [0, 1], got {v}")));
         }
     }
-    let mode = match yaml.mode.as_deref() {
-        None | Some("trinary") => Mode::Trinary,
-        Some("scale") => Mode::Scale,
-        Some("raw") => Mode::Raw,
-        Some(m) => return Err(bad(format!("mode must be trinary, scale or raw, got '{m}'"))),
-    };
-    let dir = yaml_path.parent().unwrap_or(Path::new("."));
-    let image = dir.join(&yaml.image);
-    let bytes = std::fs::read(&image).map_err(|e| {
-        FormatError::new(&file, format!("image '{}' (resolved to {}): {e}", yaml.image, image.display()))
-    })?;
-    let pixels = decode_image(&bytes, &image.display().to_string())?;
+    mode_of(&yaml).map_err(bad)?;
+    Ok(yaml)
+}
+
+fn mode_of(yaml: &MapYaml) -> Result<Mode, String> {
+    match yaml.mode.as_deref() {
+        None | Some("trinary") => Ok(Mode::Trinary),
+        Some("scale") => Ok(Mode::Scale),
+        Some("raw") => Ok(Mode::Raw),
+        Some(m) => Err(format!("mode must be trinary, scale or raw, got '{m}'")),
+    }
+}
+
+/// The grid of a map image (`bytes`, named `image_file` in errors) read with a checked YAML.
+pub fn grid_from_image(
+    yaml: &MapYaml,
+    bytes: &[u8],
+    image_file: &str,
+    unknown: UnknownPolicy,
+) -> Result<GridSpace, FormatError> {
+    let bad = |m: String| FormatError::new(image_file, m);
+    let mode = mode_of(yaml).map_err(bad)?;
+    let pixels = decode_image(bytes, image_file)?;
     let (w, h) = (pixels.width, pixels.height);
     let (occ_t, free_t) = (yaml.occupied_thresh, yaml.free_thresh);
     let negate = yaml.negate.on();
@@ -165,7 +188,7 @@ pub fn read(yaml_path: &Path, unknown: UnknownPolicy) -> Result<RosMap, FormatEr
     if mode != Mode::Trinary {
         grid = grid.with_costs(costs).map_err(|e| bad(e.to_string()))?;
     }
-    Ok(RosMap { grid, yaml, image })
+    Ok(grid)
 }
 
 /// The interpretation of pixel values (`mode` in the YAML).
@@ -336,7 +359,9 @@ fn parse_pgm(b: &[u8], file: &str) -> Result<Pgm, FormatError> {
             data.chunks(2).map(|c| u16::from_be_bytes([c[0], c[1]])).collect()
         }
     } else {
-        let mut v = Vec::with_capacity(n);
+        // A plain value takes at least two bytes (a digit and a separator): never reserve more
+        // than the file can hold (a header may claim any size).
+        let mut v = Vec::with_capacity(n.min(b.len() / 2 + 1));
         for k in 0..n {
             let t =
                 token(&mut pos).ok_or_else(|| bad(format!("truncated: {n} pixels expected, {k} found")))?;

@@ -13,7 +13,7 @@
 
 mod csv;
 
-pub use csv::read_tracks_csv;
+pub use csv::{parse as parse_tracks_csv, read_tracks_csv};
 
 use crate::geom::{Point2, Pose2, angle_diff, wrap_angle};
 use crate::state::{Entity, StateError, Task, WorldState};

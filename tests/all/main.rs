@@ -4,6 +4,7 @@
 mod cli;
 mod equivalence;
 mod experiment;
+mod fuzz;
 mod learn_reference;
 mod movingai;
 mod rosmaps;
