@@ -216,6 +216,25 @@ fn known(parent: Option<&[u8]>, name: &[u8]) -> bool {
     )
 }
 
+/// The element with its unprefixed attributes only: namespace declarations (`xmlns`,
+/// `xmlns:xacro`) and prefixed attributes are nothing urdfdom reads, and urdf-rs's XML layer
+/// panics on some of them (an `xmlns:xmlns` declaration; found by fuzzing).
+fn plain_attributes<'a>(
+    e: &quick_xml::events::BytesStart<'a>,
+) -> Result<quick_xml::events::BytesStart<'a>, String> {
+    let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+    let mut kept = quick_xml::events::BytesStart::new(name);
+    for a in e.attributes() {
+        let a = a.map_err(|err| err.to_string())?;
+        let key = a.key.as_ref();
+        if key == b"xmlns" || key.contains(&b':') {
+            continue;
+        }
+        kept.push_attribute(a);
+    }
+    Ok(kept)
+}
+
 /// The URDF as urdfdom reads it: the elements of the specification where it expects them and
 /// their attributes, with everything else (and every comment and text) left out. Malformed XML
 /// is an error at its line and column.
@@ -246,12 +265,14 @@ pub fn as_urdfdom_reads(text: &str, file: &str) -> Result<String, FormatError> {
                 if skipping > 0 || !known(open.last().map(Vec::as_slice), &name) {
                     skipping += 1;
                 } else {
-                    out.write_event(Event::Start(e)).map_err(write_failed)?;
+                    let kept = plain_attributes(&e).map_err(|m| malformed(reader.buffer_position(), m))?;
+                    out.write_event(Event::Start(kept)).map_err(write_failed)?;
                     open.push(name);
                 }
             }
             Event::Empty(e) if skipping == 0 && known(open.last().map(Vec::as_slice), e.name().as_ref()) => {
-                out.write_event(Event::Empty(e)).map_err(write_failed)?;
+                let kept = plain_attributes(&e).map_err(|m| malformed(reader.buffer_position(), m))?;
+                out.write_event(Event::Empty(kept)).map_err(write_failed)?;
             }
             Event::Empty(_) => {}
             Event::End(e) => {
@@ -397,6 +418,14 @@ mod tests {
   <transmission name="t"><type>x</type></transmission>
 </robot>"#;
         let f = footprint_from_str(gazebo, "g.urdf", None).unwrap();
+        // Namespace declarations, even odd ones, are not read (urdf-rs's XML layer panicked on
+        // `xmlns:xmlns`: a fuzzing find).
+        let ns = gazebo.replacen(
+            "<robot name=\"g\">",
+            "<robot name=\"g\" xmlns:xmlns=\"x\" xmlns:xacro=\"y\">",
+            1,
+        );
+        assert!(footprint_from_str(&ns, "ns.urdf", None).is_ok());
         assert!(
             (f.inscribed_radius - 0.2).abs() < 1e-4 && (f.circumscribed_radius - 0.2).abs() < 1e-12,
             "{f:?}"
