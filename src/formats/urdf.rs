@@ -246,7 +246,12 @@ pub fn as_urdfdom_reads(text: &str, file: &str) -> Result<String, FormatError> {
     let mut open: Vec<Vec<u8>> = Vec::new();
     let mut skipping = 0usize;
     let place = |offset: u64| {
-        let before = &text[..(offset as usize).min(text.len())];
+        // The parser's offset may fall inside a multi-byte character: step back to its start.
+        let mut end = (offset as usize).min(text.len());
+        while !text.is_char_boundary(end) {
+            end -= 1;
+        }
+        let before = &text[..end];
         let line = before.matches('\n').count() + 1;
         let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
         (line, column)
