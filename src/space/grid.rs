@@ -222,6 +222,10 @@ impl GridSpace {
     /// corner of cell (i, j) is (i, j), its centre (i + ½, j + ½)).
     pub fn at_cells(&self, fx: f64, fy: f64) -> Point2 {
         let (lx, ly) = (fx * self.resolution, fy * self.resolution);
+        if self.yaw.0 == 0.0 {
+            // The common, unrotated grid: no rotation on the per-cell path.
+            return Point2::new(self.origin.x + lx, self.origin.y + ly);
+        }
         let (c, s) = (self.yaw.1, self.yaw.2);
         Point2::new(self.origin.x + c * lx - s * ly, self.origin.y + s * lx + c * ly)
     }

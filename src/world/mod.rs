@@ -158,6 +158,8 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
     // The spaces, in order (derived spaces refer to earlier grids).
     let mut spaces: Vec<(String, Built, AreaMap)> = Vec::new();
     let mut edge_models = Vec::new();
+    // The edge models of the space being built, if it has any.
+    let mut models_here = None;
     for spec in &w.spaces {
         let name = spec.name().to_string();
         if spaces.iter().any(|(n, ..)| *n == name) {
@@ -217,9 +219,7 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
                     let set = crate::temporal::ModelSet::load(&dir.join(f))
                         .map_err(|e| at(&format!("\"{f}\""), format!("space '{name}': {e}")))?;
                     t.apply_edge_models(&set, w.time, *block_below).map_err(|e| here(e.to_string()))?;
-                    edge_models.push(Some((Arc::new(set), *block_below)));
-                } else {
-                    edge_models.push(None);
+                    models_here = Some((Arc::new(set), *block_below));
                 }
                 Built::Topo(t)
             }
@@ -252,9 +252,7 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
                 Built::Rooms(rooms_from_grid(&g, rooms, *min_door_width).map_err(|e| here(e.to_string()))?)
             }
         };
-        if edge_models.len() < spaces.len() + 1 {
-            edge_models.push(None);
-        }
+        edge_models.push(models_here.take());
         let cost = crate::costmap::costmap(built.space(), &inflation);
         spaces.push((name, built, cost));
     }
