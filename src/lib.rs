@@ -66,6 +66,7 @@ pub mod plan;
 #[cfg(feature = "render")]
 pub mod render;
 pub mod scenes;
+pub mod segment;
 pub mod select;
 pub mod sim;
 pub mod space;

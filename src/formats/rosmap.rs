@@ -191,6 +191,48 @@ pub fn grid_from_image(
     Ok(grid)
 }
 
+/// A map image as grey levels: the mean of its colour channels in [0, 1] (alpha ignored), row
+/// 0 at the top, as image files store it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GreyImage {
+    /// Columns.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+    /// Per pixel, row-major from the top row: grey level, 0 black to 1 white.
+    pub grey: Vec<f64>,
+}
+
+impl GreyImage {
+    /// Decodes a PGM, PNG, BMP or JPEG (`file` names it in errors).
+    pub fn decode(bytes: &[u8], file: &str) -> Result<Self, FormatError> {
+        let p = decode_image(bytes, file)?;
+        let grey = p.colour.iter().map(|&c| c as f64 / p.max).collect();
+        Ok(Self { width: p.width, height: p.height, grey })
+    }
+
+    /// Reads and decodes an image file.
+    pub fn read(path: &Path) -> Result<Self, FormatError> {
+        let file = path.display().to_string();
+        let bytes = std::fs::read(path).map_err(|e| FormatError::new(&file, format!("cannot read: {e}")))?;
+        Self::decode(&bytes, &file)
+    }
+
+    /// Per pixel, row-major with row 0 at the *bottom* (the grid's order): whether
+    /// `keep(grey as 0..=255)` holds.
+    pub fn mask_bottom_up(&self, keep: impl Fn(f64) -> bool) -> Vec<bool> {
+        let (w, h) = (self.width, self.height);
+        let mut out = vec![false; w * h];
+        for r in 0..h {
+            let j = h - 1 - r;
+            for i in 0..w {
+                out[j * w + i] = keep(self.grey[r * w + i] * 255.0);
+            }
+        }
+        out
+    }
+}
+
 /// The interpretation of pixel values (`mode` in the YAML).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Mode {

@@ -371,49 +371,10 @@ impl GridSpace {
     }
 
     /// Squared Euclidean distance, in cells², from every cell to the nearest untraversable
-    /// cell (Felzenszwalb–Huttenlocher exact distance transform, O(cells)). Cells off the map
-    /// do not count as obstacles. `f64::INFINITY` everywhere when there is no obstacle.
-    ///
-    /// The first pass (the distance to the nearest obstacle in the same column) is two sweeps
-    /// over whole rows, down and up, as in Meijster et al.: the rows are read in memory order
-    /// and each step is a row-wide minimum. The second (the lower envelope of parabolas along
-    /// each row) runs on the rows in parallel. The result is the same on any number of threads.
+    /// cell (an exact distance transform, [`super::edt::squared_distance_transform`]). Cells off
+    /// the map do not count as obstacles. `f64::INFINITY` everywhere when there is no obstacle.
     pub fn squared_distance_transform(&self) -> Vec<f64> {
-        use rayon::prelude::*;
-        let (w, h) = (self.width, self.height);
-        // Column distances in cells, u32::MAX for "no obstacle in this column".
-        let mut g: Vec<u32> = vec![u32::MAX; w * h];
-        for j in 0..h {
-            let (done, rest) = g.split_at_mut(j * w);
-            let row = &mut rest[..w];
-            let flags = &self.flags[j * w..(j + 1) * w];
-            let below = if j > 0 { Some(&done[(j - 1) * w..]) } else { None };
-            for i in 0..w {
-                row[i] = if flags[i] & PASSABLE == 0 {
-                    0
-                } else {
-                    below.map_or(u32::MAX, |b| b[i].saturating_add(1))
-                };
-            }
-        }
-        for j in (0..h.saturating_sub(1)).rev() {
-            let (head, tail) = g.split_at_mut((j + 1) * w);
-            let row = &mut head[j * w..];
-            for (v, &above) in row.iter_mut().zip(&tail[..w]) {
-                *v = (*v).min(above.saturating_add(1));
-            }
-        }
-        let mut d = vec![0.0f64; w * h];
-        d.par_chunks_mut(w).zip(g.par_chunks(w)).for_each_init(
-            || (vec![0.0; w], vec![0usize; w], vec![0.0; w + 1]),
-            |(f, v, z), (row, col)| {
-                for (fi, &c) in f.iter_mut().zip(col) {
-                    *fi = if c == u32::MAX { f64::INFINITY } else { (c as f64) * (c as f64) };
-                }
-                edt_1d(f, row, v, z);
-            },
-        );
-        d
+        super::edt::squared_distance_transform(self.width, self.height, |a| self.flags[a] & PASSABLE == 0)
     }
 
     /// Octile distance between two cells, metres.
@@ -443,53 +404,6 @@ fn traversable(c: Occupancy, policy: UnknownPolicy) -> bool {
         Occupancy::Free => true,
         Occupancy::Occupied => false,
         Occupancy::Unknown => !matches!(policy, UnknownPolicy::Lethal),
-    }
-}
-
-/// 1-D squared distance transform of the sampled function `f` (lower envelope of parabolas).
-fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
-    let n = f.len();
-    // Skip leading cells at +∞: they carry no parabola.
-    let Some(first) = f.iter().position(|x| x.is_finite()) else {
-        d.fill(f64::INFINITY);
-        return;
-    };
-    let mut k = 0usize;
-    v[0] = first;
-    z[0] = f64::NEG_INFINITY;
-    z[1] = f64::INFINITY;
-    for q in first + 1..n {
-        if !f[q].is_finite() {
-            continue;
-        }
-        let qf = q as f64;
-        loop {
-            let p = v[k] as f64;
-            let s = ((f[q] + qf * qf) - (f[v[k]] + p * p)) / (2.0 * (qf - p));
-            if s <= z[k] {
-                if k == 0 {
-                    v[0] = q;
-                    z[1] = f64::INFINITY;
-                    break;
-                }
-                k -= 1;
-            } else {
-                k += 1;
-                v[k] = q;
-                z[k] = s;
-                z[k + 1] = f64::INFINITY;
-                break;
-            }
-        }
-    }
-    k = 0;
-    for (q, dq) in d.iter_mut().enumerate() {
-        let qf = q as f64;
-        while z[k + 1] < qf {
-            k += 1;
-        }
-        let p = v[k] as f64;
-        *dq = (qf - p) * (qf - p) + f[v[k]];
     }
 }
 

@@ -13,6 +13,7 @@
 //! Conversions between them (a graph or rooms derived from a grid) are in `convert.rs`.
 
 mod convert;
+pub mod edt;
 mod fov;
 mod grid;
 mod rooms;

@@ -1,0 +1,143 @@
+//! Scores the room segmentation on the benchmark of Bormann et al. (ICRA 2016):
+//! `cargo run --release --example roomseg -- ../shared/data/roomseg [--json FILE]`.
+//!
+//! For each of the 20 maps, without and with furniture: recall, precision, segments against
+//! rooms, and the time to segment (one thread: run with `RAYON_NUM_THREADS=1` for the
+//! one-core figure). The ground truth and the rules are those of `stam::segment::score`.
+
+use stam::formats::rosmap::GreyImage;
+use stam::segment::{Frame, Params, Raster, score};
+use std::path::PathBuf;
+use std::time::Instant;
+
+const MAPS: [&str; 20] = [
+    "lab_ipa",
+    "lab_c_scan",
+    "Freiburg52_scan",
+    "Freiburg79_scan",
+    "lab_b_scan",
+    "lab_intel",
+    "Freiburg101_scan",
+    "lab_d_scan",
+    "lab_f_scan",
+    "lab_a_scan",
+    "NLB",
+    "office_a",
+    "office_b",
+    "office_c",
+    "office_d",
+    "office_e",
+    "office_f",
+    "office_g",
+    "office_h",
+    "office_i",
+];
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let dir = PathBuf::from(args.first().ok_or("usage: roomseg DIR [--json FILE]")?);
+    let json = args.iter().position(|a| a == "--json").and_then(|k| args.get(k + 1)).cloned();
+    let png = args.iter().position(|a| a == "--png").and_then(|k| args.get(k + 1)).map(PathBuf::from);
+    let only = args.iter().position(|a| a == "--only").and_then(|k| args.get(k + 1)).cloned();
+    let mut params = Params::default();
+    // `--set name=value`, for parameter studies.
+    for k in args.iter().enumerate().filter(|(_, a)| *a == "--set").map(|(k, _)| k + 1) {
+        let (name, value) = args.get(k).and_then(|s| s.split_once('=')).ok_or("--set name=value")?;
+        let v: f64 = value.parse()?;
+        match name {
+            "min_room_area" => params.min_room_area = v,
+            "door_min" => params.door_width.0 = v,
+            "door_max" => params.door_width.1 = v,
+            "saddle_ratio" => params.saddle_ratio = v,
+            "min_depth" => params.min_depth = v,
+            "clutter_area" => params.clutter_area = v,
+            _ => return Err(format!("unknown parameter {name}").into()),
+        }
+    }
+    let mut rows = Vec::new();
+    for variant in ["", "_furnitures"] {
+        let (mut sr, mut sp, mut n) = (0.0, 0.0, 0.0);
+        let mut times = Vec::new();
+        println!(
+            "{:<18} {:>7} {:>7} {:>5} {:>5} {:>8}",
+            if variant.is_empty() { "map" } else { "map (furnished)" },
+            "recall",
+            "prec",
+            "segs",
+            "rooms",
+            "ms"
+        );
+        for m in MAPS {
+            if only.as_deref().is_some_and(|o| o != m) {
+                continue;
+            }
+            let img = GreyImage::read(&dir.join(format!("{m}{variant}.png")))?;
+            let gt = GreyImage::read(&dir.join(format!("{m}_gt_segmentation.png")))?;
+            let raster =
+                Raster { width: img.width, height: img.height, free: img.mask_bottom_up(|v| v >= 250.0) };
+            let frame = Frame { origin: stam::geom::Point2::new(0.0, 0.0), resolution: 0.05, yaw: 0.0 };
+            let t0 = Instant::now();
+            let seg = stam::segment::segment(&raster, frame, &params)?;
+            let ms = t0.elapsed().as_secs_f64() * 1e3;
+            let truth = score::regions(&gt.mask_bottom_up(|v| v > 250.0), gt.width, 100);
+            let s = score::score(&seg.labels, &truth, 100);
+            println!(
+                "{m:<18} {:>7.3} {:>7.3} {:>5} {:>5} {:>8.1}",
+                s.recall, s.precision, s.segments, s.rooms, ms
+            );
+            sr += s.recall;
+            sp += s.precision;
+            n += 1.0;
+            times.push(ms);
+            if let Some(d) = &png {
+                write_png(&d.join(format!("{m}{variant}.png")), &seg.labels, &truth, img.width, img.height)?;
+            }
+            rows.push(serde_json::json!({"map": m, "furniture": !variant.is_empty(), "recall": s.recall,
+                "precision": s.precision, "segments": s.segments, "rooms": s.rooms, "ms": ms}));
+        }
+        times.sort_by(f64::total_cmp);
+        println!(
+            "{:<18} {:>7.3} {:>7.3}   median {:.1} ms, max {:.1} ms\n",
+            "mean",
+            sr / n,
+            sp / n,
+            times[times.len() / 2],
+            times[times.len() - 1]
+        );
+    }
+    if let Some(f) = json {
+        std::fs::write(f, serde_json::to_string_pretty(&rows)?)?;
+    }
+    Ok(())
+}
+
+/// Predicted rooms in colours, ground-truth borders (cells whose ground-truth room differs
+/// from a neighbour's) in black, row 0 at the top.
+fn write_png(
+    path: &std::path::Path,
+    labels: &[u32],
+    truth: &[u32],
+    w: usize,
+    h: usize,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let mut img = image::RgbImage::new(w as u32, h as u32);
+    for j in 0..h {
+        for i in 0..w {
+            let a = j * w + i;
+            let l = labels[a];
+            let mut c = if l == 0 {
+                [255, 255, 255]
+            } else {
+                let x = (l as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 40;
+                [64 + (x & 0x7f) as u8, 64 + ((x >> 8) & 0x7f) as u8, 64 + ((x >> 16) & 0x7f) as u8]
+            };
+            let edge = (i + 1 < w && truth[a + 1] != truth[a]) || (j + 1 < h && truth[a + w] != truth[a]);
+            if edge && truth[a] != 0 {
+                c = [0, 0, 0];
+            }
+            img.put_pixel(i as u32, (h - 1 - j) as u32, image::Rgb(c));
+        }
+    }
+    img.save(path)?;
+    Ok(())
+}

@@ -1,0 +1,316 @@
+//! From basins to rooms: small basins join a neighbour; each room gets its cells, outline,
+//! centroid and anchor; doors are the openings where two rooms' free cells meet.
+
+use super::watershed::Basins;
+use super::{FoundDoor, FoundRoom, Frame, Params, Raster, Segmentation};
+use crate::geom::Point2;
+use std::cmp::Reverse;
+use std::collections::{BTreeMap, BinaryHeap, HashMap};
+
+/// Merges small basins, labels the free cells and measures rooms and doors.
+pub fn finish(raster: &Raster, basins: Basins, frame: Frame, params: &Params) -> Segmentation {
+    let (w, h) = (raster.width, raster.height);
+    let res = frame.resolution;
+    let n = basins.count;
+    let b = &basins.basin;
+    // Floor cells per basin, and the length of the border between each pair of basins.
+    let mut area = vec![0u64; n];
+    let mut border: Vec<HashMap<u32, u32>> = vec![HashMap::new(); n];
+    for j in 0..h {
+        for i in 0..w {
+            let a = j * w + i;
+            let x = b[a];
+            if x == u32::MAX {
+                continue;
+            }
+            area[x as usize] += 1;
+            let mut touch = |y: u32| {
+                if y != u32::MAX && y != x {
+                    *border[x as usize].entry(y).or_default() += 1;
+                    *border[y as usize].entry(x).or_default() += 1;
+                }
+            };
+            if i + 1 < w {
+                touch(b[a + 1]);
+            }
+            if j + 1 < h {
+                touch(b[a + w]);
+            }
+        }
+    }
+    // Basins below the minimum floor join the neighbour they share most border with,
+    // smallest first; a small basin with no neighbour is no room.
+    let min_cells = (params.min_room_area / (res * res)).ceil() as u64;
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    let find = |parent: &mut Vec<u32>, mut x: u32| {
+        while parent[x as usize] != x {
+            let p = parent[x as usize];
+            parent[x as usize] = parent[p as usize];
+            x = p;
+        }
+        x
+    };
+    let mut dropped = vec![false; n];
+    let mut heap: BinaryHeap<Reverse<(u64, u32)>> = (0..n as u32)
+        .filter(|&x| area[x as usize] < min_cells)
+        .map(|x| Reverse((area[x as usize], x)))
+        .collect();
+    while let Some(Reverse((ar, x))) = heap.pop() {
+        if find(&mut parent, x) != x || area[x as usize] != ar || dropped[x as usize] {
+            continue;
+        }
+        let mut by_root: BTreeMap<u32, u64> = BTreeMap::new();
+        for (&o, &len) in &border[x as usize] {
+            let r = find(&mut parent, o);
+            if r != x && !dropped[r as usize] {
+                *by_root.entry(r).or_default() += len as u64;
+            }
+        }
+        let Some((&best, _)) = by_root.iter().max_by_key(|&(&r, &len)| (len, Reverse(r))) else {
+            dropped[x as usize] = true;
+            continue;
+        };
+        parent[x as usize] = best;
+        area[best as usize] += ar;
+        let moved = std::mem::take(&mut border[x as usize]);
+        for (o, len) in moved {
+            *border[best as usize].entry(o).or_default() += len;
+        }
+        if area[best as usize] < min_cells {
+            heap.push(Reverse((area[best as usize], best)));
+        }
+    }
+    // Room ids in order of each room's first free cell.
+    let mut id_of = vec![0u32; n];
+    let mut next = 0u32;
+    let mut labels = vec![0u32; w * h];
+    for a in 0..w * h {
+        if !raster.free[a] || b[a] == u32::MAX {
+            continue;
+        }
+        let r = find(&mut parent, b[a]) as usize;
+        if dropped[r] {
+            continue;
+        }
+        if id_of[r] == 0 {
+            next += 1;
+            id_of[r] = next;
+        }
+        labels[a] = id_of[r];
+    }
+    let rooms = measure_rooms(&labels, w, h, next as usize, &basins.clearance, frame);
+    let doors = find_doors(&labels, w, h, frame, params);
+    Segmentation { width: w, height: h, frame, labels, rooms, doors }
+}
+
+/// Cells, area, centroid, anchor and outline of each room.
+fn measure_rooms(
+    labels: &[u32],
+    w: usize,
+    h: usize,
+    count: usize,
+    clearance: &[f32],
+    frame: Frame,
+) -> Vec<FoundRoom> {
+    let res = frame.resolution;
+    let mut cells = vec![0usize; count];
+    let mut sum = vec![(0.0f64, 0.0f64); count];
+    let mut anchor = vec![(f32::NEG_INFINITY, 0usize); count];
+    for (a, &l) in labels.iter().enumerate() {
+        if l == 0 {
+            continue;
+        }
+        let k = l as usize - 1;
+        cells[k] += 1;
+        sum[k].0 += (a % w) as f64 + 0.5;
+        sum[k].1 += (a / w) as f64 + 0.5;
+        if clearance[a] > anchor[k].0 {
+            anchor[k] = (clearance[a], a);
+        }
+    }
+    let starts = largest_piece_starts(labels, w, h, count);
+    (0..count)
+        .map(|k| {
+            let c = cells[k] as f64;
+            let (ai, aj) = (anchor[k].1 % w, anchor[k].1 / w);
+            FoundRoom {
+                id: k as u32 + 1,
+                cells: cells[k],
+                area: c * res * res,
+                centroid: frame.at(sum[k].0 / c, sum[k].1 / c),
+                anchor: frame.at(ai as f64 + 0.5, aj as f64 + 0.5),
+                outline: outline(labels, w, h, starts[k], frame),
+            }
+        })
+        .collect()
+}
+
+/// Per room, the first cell (in raster order) of its largest 8-connected piece.
+fn largest_piece_starts(labels: &[u32], w: usize, h: usize, count: usize) -> Vec<usize> {
+    let mut best = vec![(0usize, 0usize); count];
+    for p in super::runs::pieces(w, h, |a| labels[a]).pieces {
+        let k = p.class as usize - 1;
+        if p.cells > best[k].0 {
+            best[k] = (p.cells, p.first);
+        }
+    }
+    best.into_iter().map(|(_, s)| s).collect()
+}
+
+/// The 8 neighbours, clockwise (y up) from west.
+const NEIGHBOURS: [(isize, isize); 8] =
+    [(-1, 0), (-1, 1), (0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1)];
+
+/// The outer boundary of the piece of `labels[start]` that holds `start` (its first cell in
+/// raster order), traced by Moore-neighbour tracing through boundary cell centres, simplified
+/// by Douglas–Peucker to within one cell, counter-clockwise.
+fn outline(labels: &[u32], w: usize, h: usize, start: usize, frame: Frame) -> Vec<Point2> {
+    let l = labels[start];
+    let inside = |i: isize, j: isize| {
+        i >= 0 && j >= 0 && (i as usize) < w && (j as usize) < h && labels[j as usize * w + i as usize] == l
+    };
+    let s = ((start % w) as isize, (start / w) as isize);
+    // One step of the trace: from boundary cell `p`, whose outside neighbour in direction
+    // `back` was examined last, the next boundary cell clockwise and its own `back`.
+    let step = |p: (isize, isize), back: usize| {
+        (1..=8).find_map(|t| {
+            let k = (back + t) % 8;
+            let q = (p.0 + NEIGHBOURS[k].0, p.1 + NEIGHBOURS[k].1);
+            inside(q.0, q.1).then(|| {
+                let prev = NEIGHBOURS[(k + 7) % 8];
+                let o = (p.0 + prev.0 - q.0, p.1 + prev.1 - q.1);
+                (q, NEIGHBOURS.iter().position(|&d| d == o).unwrap_or(0))
+            })
+        })
+    };
+    // Entered from the west (outside: `start` is the piece's first cell in raster order).
+    let mut ring = vec![s];
+    if let Some(first) = step(s, 0) {
+        // Jacob's stopping rule: the trace is done when it makes its first move again.
+        let (mut p, mut back) = first;
+        for _ in 0..8 * labels.len() + 8 {
+            ring.push(p);
+            let Some(next) = step(p, back) else { break };
+            if ring.len() > 1 && p == s && next == first {
+                ring.pop();
+                break;
+            }
+            (p, back) = next;
+        }
+    }
+    let pts: Vec<(f64, f64)> = ring.iter().map(|&(i, j)| (i as f64 + 0.5, j as f64 + 0.5)).collect();
+    let mut simple = simplify_ring(&pts, 1.0);
+    if signed_area(&simple) < 0.0 {
+        simple.reverse();
+    }
+    simple.into_iter().map(|(x, y)| frame.at(x, y)).collect()
+}
+
+fn signed_area(p: &[(f64, f64)]) -> f64 {
+    (0..p.len())
+        .map(|i| {
+            let (a, b) = (p[i], p[(i + 1) % p.len()]);
+            a.0 * b.1 - b.0 * a.1
+        })
+        .sum::<f64>()
+        * 0.5
+}
+
+/// Douglas–Peucker on a closed ring: split at the first point and the point farthest from it.
+fn simplify_ring(p: &[(f64, f64)], tol: f64) -> Vec<(f64, f64)> {
+    if p.len() <= 3 {
+        return p.to_vec();
+    }
+    let d2 = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).powi(2) + (a.1 - b.1).powi(2);
+    let far = (1..p.len()).max_by(|&a, &b| d2(p[0], p[a]).total_cmp(&d2(p[0], p[b]))).unwrap_or(1);
+    let mut keep = vec![false; p.len()];
+    keep[0] = true;
+    keep[far] = true;
+    let mut closed: Vec<(f64, f64)> = p.to_vec();
+    closed.push(p[0]);
+    let mut keep_c = keep.clone();
+    keep_c.push(true);
+    let mut stack = vec![(0usize, far), (far, p.len())];
+    while let Some((a, b)) = stack.pop() {
+        if b <= a + 1 {
+            continue;
+        }
+        let (pa, pb) = (closed[a], closed[b]);
+        let (dx, dy) = (pb.0 - pa.0, pb.1 - pa.1);
+        let len = dx.hypot(dy);
+        let dist = |q: (f64, f64)| {
+            if len < 1e-12 { d2(q, pa).sqrt() } else { ((q.0 - pa.0) * dy - (q.1 - pa.1) * dx).abs() / len }
+        };
+        let (k, dk) =
+            (a + 1..b).map(|k| (k, dist(closed[k]))).fold((a, -1.0), |m, x| if x.1 > m.1 { x } else { m });
+        if dk > tol {
+            keep_c[k] = true;
+            stack.push((a, k));
+            stack.push((k, b));
+        }
+    }
+    (0..p.len()).filter(|&k| keep_c[k]).map(|k| p[k]).collect()
+}
+
+/// Openings between rooms: 4-neighbour pairs of free cells in two rooms, grouped per pair of
+/// rooms into 8-connected runs (the cells on the lower id's side).
+fn find_doors(labels: &[u32], w: usize, h: usize, frame: Frame, params: &Params) -> Vec<FoundDoor> {
+    let mut sides: BTreeMap<(u32, u32), Vec<usize>> = BTreeMap::new();
+    for j in 0..h {
+        for i in 0..w {
+            let a = j * w + i;
+            let x = labels[a];
+            if x == 0 {
+                continue;
+            }
+            for q in [(i + 1 < w).then(|| a + 1), (j + 1 < h).then(|| a + w)].into_iter().flatten() {
+                let y = labels[q];
+                if y != 0 && y != x {
+                    let (lo, hi) = if x < y { (x, y) } else { (y, x) };
+                    let cell = if x == lo { a } else { q };
+                    sides.entry((lo, hi)).or_default().push(cell);
+                }
+            }
+        }
+    }
+    let res = frame.resolution;
+    let mut doors = Vec::new();
+    for ((lo, hi), mut cells) in sides {
+        cells.sort_unstable();
+        cells.dedup();
+        let mut seen = vec![false; cells.len()];
+        for s in 0..cells.len() {
+            if seen[s] {
+                continue;
+            }
+            seen[s] = true;
+            let mut run = vec![s];
+            let mut k = 0;
+            while k < run.len() {
+                let (ci, cj) = ((cells[run[k]] % w) as isize, (cells[run[k]] / w) as isize);
+                for (t, &c) in cells.iter().enumerate() {
+                    if !seen[t] && ((c % w) as isize - ci).abs() <= 1 && ((c / w) as isize - cj).abs() <= 1 {
+                        seen[t] = true;
+                        run.push(t);
+                    }
+                }
+                k += 1;
+            }
+            let (mut i0, mut i1, mut j0, mut j1) = (usize::MAX, 0, usize::MAX, 0);
+            let (mut sx, mut sy) = (0.0, 0.0);
+            for &t in &run {
+                let (i, j) = (cells[t] % w, cells[t] / w);
+                (i0, i1, j0, j1) = (i0.min(i), i1.max(i), j0.min(j), j1.max(j));
+                sx += i as f64 + 0.5;
+                sy += j as f64 + 0.5;
+            }
+            let width = (((i1 - i0) as f64).hypot((j1 - j0) as f64) + 1.0) * res;
+            if width + 1e-9 < params.door_width.0 {
+                continue;
+            }
+            let m = run.len() as f64;
+            doors.push(FoundDoor { position: frame.at(sx / m, sy / m), width, rooms: (lo, hi) });
+        }
+    }
+    doors
+}

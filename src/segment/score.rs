@@ -1,0 +1,119 @@
+//! Scoring a segmentation against a ground truth, as the room-segmentation benchmark of
+//! Bormann et al. (ICRA 2016) does.
+//!
+//! For ground-truth rooms G_j and predicted segments S_i, with O_ij = |S_i ∩ G_j| in cells:
+//! recall = mean over j of max_i O_ij / |G_j|, precision = mean over i of max_j O_ij / |S_i|.
+//! Regions of `min_cells` cells or fewer are dropped on both sides first.
+
+use serde::Serialize;
+use std::collections::HashMap;
+
+/// Recall and precision of a segmentation, and the sizes of both sides.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Score {
+    /// Mean over ground-truth rooms of the best overlap, as a fraction of the room.
+    pub recall: f64,
+    /// Mean over predicted segments of the best overlap, as a fraction of the segment.
+    pub precision: f64,
+    /// Predicted segments kept.
+    pub segments: usize,
+    /// Ground-truth rooms kept.
+    pub rooms: usize,
+}
+
+/// The 8-connected regions of the cells where `mask` holds (row-major, `w` wide), numbered
+/// 1, 2, … in raster order; regions of `min_cells` cells or fewer, and cells off the mask, are 0.
+pub fn regions(mask: &[bool], w: usize, min_cells: usize) -> Vec<u32> {
+    let h = mask.len().checked_div(w).unwrap_or(0);
+    let p = super::runs::pieces(w, h, |a| u32::from(mask[a]));
+    let mut id = vec![0u32; p.pieces.len()];
+    let mut next = 0;
+    for (k, piece) in p.pieces.iter().enumerate() {
+        if piece.cells > min_cells {
+            next += 1;
+            id[k] = next;
+        }
+    }
+    let mut out = vec![0u32; mask.len()];
+    for (j, row) in p.runs.iter().enumerate() {
+        for &(s, e, k) in row {
+            out[j * w + s as usize..j * w + e as usize].fill(id[k as usize]);
+        }
+    }
+    out
+}
+
+/// Scores `predicted` labels (0 = none) against `truth` labels (0 = none), cell by cell.
+/// Predicted segments are the sets of cells of one label; those of `min_cells` or fewer are
+/// dropped, as are ground-truth rooms that small. Both empty: recall and precision are 1.
+pub fn score(predicted: &[u32], truth: &[u32], min_cells: usize) -> Score {
+    assert_eq!(predicted.len(), truth.len(), "the two label images differ in size");
+    let count = |l: &[u32]| {
+        let mut m: HashMap<u32, usize> = HashMap::new();
+        for &x in l.iter().filter(|&&x| x != 0) {
+            *m.entry(x).or_default() += 1;
+        }
+        m.retain(|_, n| *n > min_cells);
+        m
+    };
+    let (ps, gs) = (count(predicted), count(truth));
+    let mut overlap: HashMap<(u32, u32), usize> = HashMap::new();
+    for (&p, &g) in predicted.iter().zip(truth) {
+        if ps.contains_key(&p) && gs.contains_key(&g) {
+            *overlap.entry((p, g)).or_default() += 1;
+        }
+    }
+    let mut best_p: HashMap<u32, usize> = HashMap::new();
+    let mut best_g: HashMap<u32, usize> = HashMap::new();
+    for (&(p, g), &o) in &overlap {
+        let bp = best_p.entry(p).or_default();
+        *bp = (*bp).max(o);
+        let bg = best_g.entry(g).or_default();
+        *bg = (*bg).max(o);
+    }
+    let mean = |sizes: &HashMap<u32, usize>, best: &HashMap<u32, usize>| {
+        if sizes.is_empty() {
+            return 1.0;
+        }
+        sizes.iter().map(|(k, &n)| best.get(k).copied().unwrap_or(0) as f64 / n as f64).sum::<f64>()
+            / sizes.len() as f64
+    };
+    Score {
+        recall: if gs.is_empty() && ps.is_empty() { 1.0 } else { mean(&gs, &best_g) },
+        precision: if gs.is_empty() && ps.is_empty() { 1.0 } else { mean(&ps, &best_p) },
+        segments: ps.len(),
+        rooms: gs.len(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_perfect_split_scores_one_and_a_merge_costs_precision() {
+        // Two 20 × 10 rooms side by side.
+        let w = 40;
+        let truth: Vec<u32> = (0..400).map(|a| if a % w < 20 { 1 } else { 2 }).collect();
+        let s = score(&truth, &truth, 10);
+        assert_eq!((s.recall, s.precision, s.segments, s.rooms), (1.0, 1.0, 2, 2));
+        let merged = vec![7u32; 400];
+        let s = score(&merged, &truth, 10);
+        assert_eq!(s.recall, 1.0);
+        assert!((s.precision - 0.5).abs() < 1e-12);
+        // Four tiles of 10 × 10: precision 1, recall 1/2.
+        let tiles: Vec<u32> = (0..400).map(|a| (a % w / 10) as u32 + 1).collect();
+        let s = score(&tiles, &truth, 10);
+        assert_eq!(s.precision, 1.0);
+        assert!((s.recall - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn small_regions_are_dropped() {
+        let mask: Vec<bool> = (0..100).map(|a| a < 50 || a == 99).collect();
+        let r = regions(&mask, 10, 5);
+        assert_eq!(r[0], 1);
+        assert_eq!(r[99], 0, "a one-cell region is dropped");
+        assert_eq!(r.iter().filter(|&&x| x == 1).count(), 50);
+    }
+}

@@ -1,0 +1,198 @@
+//! Synthetic floor plans with a known answer.
+
+use super::*;
+
+const RES: f64 = 0.05;
+
+/// A `w` × `h` m floor plan at 5 cm, free but for the rectangles `walls` (x0, y0, x1, y1 in
+/// metres) and, with `frame`, a 0.1 m wall around it.
+fn plan(w: f64, h: f64, frame: bool, walls: &[(f64, f64, f64, f64)]) -> Raster {
+    let (cw, ch) = ((w / RES).round() as usize, (h / RES).round() as usize);
+    let mut free = vec![true; cw * ch];
+    let mut all: Vec<(f64, f64, f64, f64)> = walls.to_vec();
+    if frame {
+        all.extend([(0.0, 0.0, w, 0.1), (0.0, h - 0.1, w, h), (0.0, 0.0, 0.1, h), (w - 0.1, 0.0, w, h)]);
+    }
+    for j in 0..ch {
+        for i in 0..cw {
+            let (x, y) = ((i as f64 + 0.5) * RES, (j as f64 + 0.5) * RES);
+            if all.iter().any(|&(x0, y0, x1, y1)| x >= x0 && x < x1 && y >= y0 && y < y1) {
+                free[j * cw + i] = false;
+            }
+        }
+    }
+    Raster { width: cw, height: ch, free }
+}
+
+fn frame() -> Frame {
+    Frame { origin: Point2::new(0.0, 0.0), resolution: RES, yaw: 0.0 }
+}
+
+fn run(r: &Raster) -> Segmentation {
+    segment(r, frame(), &Params::default()).unwrap()
+}
+
+/// Two 5 m × 5 m rooms, a wall at x = 5 m with a 0.9 m door centred at y = 2.5 m.
+fn two_rooms() -> Raster {
+    plan(10.0, 5.0, true, &[(4.95, 0.0, 5.05, 2.05), (4.95, 2.95, 5.05, 5.0)])
+}
+
+#[test]
+fn two_rooms_meet_at_their_door() {
+    let r = two_rooms();
+    let s = run(&r);
+    assert_eq!(s.rooms.len(), 2, "{:?}", s.rooms);
+    assert_eq!(s.doors.len(), 1, "{:?}", s.doors);
+    let d = &s.doors[0];
+    assert_eq!(d.rooms, (1, 2));
+    assert!(d.position.dist(Point2::new(5.0, 2.5)) < 0.15, "door at {:?}", d.position);
+    assert!((d.width - 0.9).abs() <= 0.15, "width {}", d.width);
+    // Every free cell is in a room, and the rooms are the two halves.
+    for (a, &f) in r.free.iter().enumerate() {
+        assert_eq!(f, s.labels[a] != 0, "cell {a}");
+    }
+    let west = s.room_at(Point2::new(2.0, 2.0)).unwrap();
+    let east = s.room_at(Point2::new(8.0, 4.0)).unwrap();
+    assert_ne!(west, east);
+    for room in &s.rooms {
+        assert!((room.area - 23.0).abs() < 1.5, "area {}", room.area);
+        // The outline encloses about the room's floor (it runs through boundary cell centres).
+        let poly = crate::geom::polygon_area(&room.outline);
+        assert!((poly - room.area).abs() / room.area < 0.1, "outline {poly} vs {}", room.area);
+        assert!(crate::geom::point_in_polygon(room.centroid, &room.outline));
+        assert_eq!(s.room_at(room.anchor), Some(room.id));
+    }
+}
+
+#[test]
+fn a_corridor_is_one_room_and_its_rooms_hang_off_it() {
+    // A 2 m corridor along y = 0..2 and three 4 m × 4 m rooms above it, each with a 0.9 m
+    // door in the corridor wall (at x = 1.5, 5.5 and 9.5 m).
+    let mut walls = vec![(4.0, 2.0, 4.1, 6.0), (8.0, 2.0, 8.1, 6.0)];
+    let mut x0 = 0.0;
+    for gap in [1.5, 5.5, 9.5] {
+        walls.push((x0, 2.0, gap, 2.1));
+        x0 = gap + 0.9;
+    }
+    walls.push((x0, 2.0, 12.0, 2.1));
+    let r = plan(12.0, 6.0, true, &walls);
+    let s = run(&r);
+    assert_eq!(s.rooms.len(), 4, "{:?}", s.rooms.iter().map(|r| r.area).collect::<Vec<_>>());
+    assert_eq!(s.doors.len(), 3, "{:?}", s.doors);
+    let corridor = s.room_at(Point2::new(6.0, 1.0)).unwrap();
+    for x in [1.0, 11.0, 3.0, 9.0] {
+        assert_eq!(s.room_at(Point2::new(x, 1.0)), Some(corridor), "corridor at x = {x}");
+    }
+    for d in &s.doors {
+        assert!(d.rooms.0 == corridor || d.rooms.1 == corridor);
+        assert!((d.position.y - 2.05).abs() < 0.2, "{d:?}");
+    }
+}
+
+#[test]
+fn an_l_shaped_room_stays_whole() {
+    // An L: a 6 m × 6 m square minus its upper-right 4 m × 4 m quarter.
+    let r = plan(6.0, 6.0, true, &[(2.0, 2.0, 6.0, 6.0)]);
+    let s = run(&r);
+    assert_eq!(s.rooms.len(), 1);
+    assert!(s.doors.is_empty());
+}
+
+#[test]
+fn furniture_does_not_split_a_room() {
+    // A 6 m × 5 m room with a 1.6 m × 1 m table 0.5 m from the wall, and chairs.
+    let r = plan(
+        6.0,
+        5.0,
+        true,
+        &[(0.6, 1.5, 2.2, 2.5), (3.0, 3.0, 3.3, 3.3), (4.0, 1.0, 4.3, 1.3), (2.4, 1.8, 2.7, 2.1)],
+    );
+    let s = run(&r);
+    assert_eq!(s.rooms.len(), 1, "{:?}", s.rooms);
+    // The table's cells are not floor: they stay unlabelled.
+    let table = (1.9 / RES) as usize * r.width + (1.0 / RES) as usize;
+    assert!(!r.free[table]);
+    assert_eq!(s.labels[table], 0);
+}
+
+#[test]
+fn a_free_standing_wall_is_not_clutter() {
+    // Two rooms split by a free-standing 0.1 m wall with 0.9 m gaps at both ends.
+    let r = plan(8.0, 5.0, true, &[(3.95, 1.0, 4.05, 4.0)]);
+    let floor = clutter::floor_without_clutter(&r, RES, &Params::default());
+    let wall = (2.5 / RES) as usize * r.width + (4.0 / RES) as usize;
+    assert!(!floor[wall], "a long thin wall is kept");
+    assert_eq!(run(&r).rooms.len(), 2);
+}
+
+#[test]
+fn edge_cases_no_floor_one_room_the_border_and_unknown() {
+    let none = Raster { width: 10, height: 8, free: vec![false; 80] };
+    let s = run(&none);
+    assert!(s.rooms.is_empty() && s.doors.is_empty() && s.labels.iter().all(|&l| l == 0));
+    let empty = Raster { width: 0, height: 0, free: vec![] };
+    assert!(run(&empty).rooms.is_empty());
+    // No walls at all: the raster's border bounds the one room.
+    let open = plan(4.0, 3.0, false, &[]);
+    let s = run(&open);
+    assert_eq!(s.rooms.len(), 1);
+    assert_eq!(s.rooms[0].cells, open.free.len());
+    // Two rooms that touch the border on three sides, split by a wall with a door.
+    let s = run(&plan(10.0, 5.0, false, &[(4.95, 0.0, 5.05, 2.05), (4.95, 2.95, 5.05, 5.0)]));
+    assert_eq!((s.rooms.len(), s.doors.len()), (2, 1));
+    // Unknown cells of a grid are not floor.
+    let rows: Vec<String> = (0..40).map(|j| if j < 20 { "?".repeat(60) } else { ".".repeat(60) }).collect();
+    let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
+    let g = GridSpace::from_ascii(&refs, 0.1, Point2::new(0.0, 0.0), ".", "?").unwrap();
+    let s = segment_grid(&g, &Params::default()).unwrap();
+    assert_eq!(s.rooms.len(), 1);
+    assert_eq!(s.rooms[0].cells, 20 * 60);
+    assert!(s.room_at(Point2::new(3.0, 3.0)).is_none(), "unknown space (the top rows) is no room");
+    assert!(s.room_at(Point2::new(3.0, 1.0)).is_some());
+}
+
+#[test]
+fn small_spaces_join_their_neighbour() {
+    // A 1 m × 1 m niche in a corner, behind a 0.5 m opening, is less than the minimum room.
+    let r = plan(6.0, 5.0, true, &[(0.0, 3.8, 0.35, 3.9), (0.85, 3.8, 1.2, 3.9), (1.1, 3.8, 1.2, 5.0)]);
+    let s = run(&r);
+    assert_eq!(s.rooms.len(), 1, "{:?}", s.rooms.iter().map(|r| r.area).collect::<Vec<_>>());
+    let p = Params { min_room_area: 0.1, ..Params::default() };
+    assert_eq!(segment(&r, frame(), &p).unwrap().rooms.len(), 2);
+}
+
+#[test]
+fn narrow_openings_split_rooms_but_are_no_doors() {
+    let r = plan(10.0, 5.0, true, &[(4.95, 0.0, 5.05, 2.3), (4.95, 2.7, 5.05, 5.0)]);
+    let s = run(&r);
+    assert_eq!(s.rooms.len(), 2);
+    assert!(s.doors.is_empty(), "a 0.4 m gap is narrower than the narrowest door: {:?}", s.doors);
+}
+
+#[test]
+fn segmentation_is_deterministic_and_follows_the_frame() {
+    let r = two_rooms();
+    assert_eq!(run(&r), run(&r));
+    let moved = Frame { origin: Point2::new(10.0, -3.0), resolution: RES, yaw: std::f64::consts::FRAC_PI_2 };
+    let s = segment(&r, moved, &Params::default()).unwrap();
+    // Rotated by 90°: the door at (5, 2.5) in the raster is at (10 − 2.5, −3 + 5).
+    assert!(s.doors[0].position.dist(Point2::new(7.5, 2.0)) < 0.15, "{:?}", s.doors[0]);
+    assert!(s.room_at(Point2::new(8.0, -1.0)).is_some());
+}
+
+#[test]
+fn parameters_out_of_range_are_errors() {
+    let r = two_rooms();
+    for p in [
+        Params { min_room_area: -1.0, ..Params::default() },
+        Params { door_width: (1.0, 0.5), ..Params::default() },
+        Params { saddle_ratio: 0.0, ..Params::default() },
+        Params { saddle_ratio: f64::NAN, ..Params::default() },
+        Params { clutter_area: f64::INFINITY, ..Params::default() },
+    ] {
+        assert!(segment(&r, frame(), &p).is_err(), "{p:?}");
+    }
+    let bad = Frame { resolution: 0.0, ..frame() };
+    let e = segment(&r, bad, &Params::default()).unwrap_err();
+    assert_eq!(e.what, "resolution");
+}

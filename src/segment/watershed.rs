@@ -1,0 +1,162 @@
+//! The watershed on the clearance with persistence merging (see the module docs of
+//! [`super`]).
+
+use super::Params;
+
+/// Basins of the flood, per cell of the unpadded raster.
+pub struct Basins {
+    /// Per cell: its basin (dense, `0..count`), `u32::MAX` off the floor.
+    pub basin: Vec<u32>,
+    /// Number of basins.
+    pub count: usize,
+    /// Per cell: clearance, cells (distance from its centre to the nearest obstacle cell's
+    /// centre, the raster's outside counting as obstacle); 0 off the floor.
+    pub clearance: Vec<f32>,
+}
+
+struct Forest {
+    parent: Vec<u32>,
+    /// Squared clearance of the basin's peak, cells².
+    peak: Vec<u32>,
+}
+
+impl Forest {
+    fn find(&mut self, mut a: u32) -> u32 {
+        while self.parent[a as usize] != a {
+            let p = self.parent[a as usize];
+            self.parent[a as usize] = self.parent[p as usize];
+            a = p;
+        }
+        a
+    }
+}
+
+/// Floods `floor` (row-major, `w` × `h`) from its clearance maxima down.
+pub fn flood(w: usize, h: usize, floor: &[bool], resolution: f64, params: &Params) -> Basins {
+    let mut basin = vec![u32::MAX; w * h];
+    let mut clearance = vec![0.0f32; w * h];
+    // Work on the floor's bounding box (maps carry wide margins of unknown space), padded by
+    // one obstacle cell on every side: rooms that touch the border end there, and the
+    // neighbours of a cell are always in bounds.
+    let rows: Vec<usize> = (0..h).filter(|&j| floor[j * w..(j + 1) * w].contains(&true)).collect();
+    let (Some(&j0), Some(&j1)) = (rows.first(), rows.last()) else {
+        return Basins { basin, count: 0, clearance };
+    };
+    let i0 = (j0..=j1).filter_map(|j| floor[j * w..(j + 1) * w].iter().position(|&x| x)).min().unwrap_or(0);
+    let i1 = (j0..=j1).filter_map(|j| floor[j * w..(j + 1) * w].iter().rposition(|&x| x)).max().unwrap_or(0);
+    let (bw, bh) = (i1 - i0 + 1, j1 - j0 + 1);
+    let (pw, ph) = (bw + 2, bh + 2);
+    let mut inside = vec![false; pw * ph];
+    for j in 0..bh {
+        let src = (j + j0) * w + i0;
+        inside[(j + 1) * pw + 1..(j + 1) * pw + 1 + bw].copy_from_slice(&floor[src..src + bw]);
+    }
+    let key = crate::space::edt::squared_distance_transform_u32(pw, ph, |a| !inside[a]);
+    drop(inside);
+    // Floor cells by decreasing squared clearance (exact: squared distances between cell
+    // centres are integers), ties by index: a counting sort.
+    let top = key.iter().copied().max().unwrap_or(0) as usize;
+    let mut start = vec![0u32; top + 2];
+    for &k in &key {
+        if k > 0 {
+            start[top - k as usize + 1] += 1;
+        }
+    }
+    for k in 1..start.len() {
+        start[k] += start[k - 1];
+    }
+    let mut order = vec![0u32; start[top + 1] as usize];
+    for (a, &k) in key.iter().enumerate() {
+        if k > 0 {
+            let slot = &mut start[top - k as usize];
+            order[*slot as usize] = a as u32;
+            *slot += 1;
+        }
+    }
+    drop(start);
+    let door_max = params.door_width.1 / resolution;
+    let ratio = params.saddle_ratio;
+    let depth = params.min_depth / resolution;
+    let mut label = vec![u32::MAX; pw * ph];
+    let mut f = Forest { parent: Vec::new(), peak: Vec::new() };
+    let pwi = pw as isize;
+    let offsets = [-pwi - 1, -pwi, -pwi + 1, -1, 1, pwi - 1, pwi, pwi + 1];
+    let mut roots: Vec<u32> = Vec::with_capacity(8);
+    for &a in &order {
+        let a = a as usize;
+        // The neighbour of greatest clearance (steepest ascent) gives the cell its basin; the
+        // first found wins ties. Most cells see one basin only and skip the rest.
+        let mut up: Option<(u32, u32)> = None;
+        let mut single = true;
+        for &o in &offsets {
+            let q = (a as isize + o) as usize;
+            let l = label[q];
+            if l == u32::MAX {
+                continue;
+            }
+            match up {
+                None => up = Some((key[q], l)),
+                Some((k, l0)) => {
+                    single &= l == l0;
+                    if key[q] > k {
+                        up = Some((key[q], l));
+                    }
+                }
+            }
+        }
+        let Some((_, l0)) = up else {
+            let id = f.parent.len() as u32;
+            f.parent.push(id);
+            f.peak.push(key[a]);
+            label[a] = id;
+            continue;
+        };
+        let r0 = f.find(l0);
+        label[a] = r0;
+        if single {
+            continue;
+        }
+        roots.clear();
+        for &o in &offsets {
+            let l = label[(a as isize + o) as usize];
+            if l != u32::MAX {
+                let r = f.find(l);
+                if r != r0 && !roots.contains(&r) {
+                    roots.push(r);
+                }
+            }
+        }
+        // The other basins met here merge into it unless the cell is a door between them.
+        let s = (key[a] as f64).sqrt();
+        for &r in &roots {
+            let r0 = f.find(r0);
+            let lo = (f.peak[r as usize].min(f.peak[r0 as usize]) as f64).sqrt();
+            let door = 2.0 * s <= door_max + 1.0 && s <= ratio * lo && lo - s >= depth;
+            if !door {
+                // The merged basin keeps the higher peak's root.
+                let (hi, lo) = if f.peak[r as usize] > f.peak[r0 as usize] { (r, r0) } else { (r0, r) };
+                f.parent[lo as usize] = hi;
+            }
+        }
+    }
+    // Dense basin ids, in order of first cell.
+    let mut dense = vec![u32::MAX; f.parent.len()];
+    let mut count = 0u32;
+    for j in 0..bh {
+        for i in 0..bw {
+            let a = (j + 1) * pw + i + 1;
+            if label[a] == u32::MAX {
+                continue;
+            }
+            let r = f.find(label[a]) as usize;
+            if dense[r] == u32::MAX {
+                dense[r] = count;
+                count += 1;
+            }
+            let c = (j + j0) * w + i + i0;
+            basin[c] = dense[r];
+            clearance[c] = (key[a] as f32).sqrt();
+        }
+    }
+    Basins { basin, count: count as usize, clearance }
+}
