@@ -1,5 +1,6 @@
 //! Scores the room segmentation on the benchmark of Bormann et al. (ICRA 2016):
-//! `cargo run --release --example roomseg -- ../shared/data/roomseg [--json FILE]`.
+//! `cargo run --release --example roomseg -- ../shared/data/roomseg [--json FILE] [--out DIR]`
+//! (`--out`: each map's picture and 16-bit label image).
 //!
 //! For each of the 20 maps, without and with furniture: recall, precision, segments against
 //! rooms, and the time to segment (one thread: run with `RAYON_NUM_THREADS=1` for the
@@ -35,9 +36,11 @@ const MAPS: [&str; 20] = [
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let dir = PathBuf::from(args.first().ok_or("usage: roomseg DIR [--json FILE]")?);
+    let dir = PathBuf::from(
+        args.first().ok_or("usage: roomseg DIR [--json FILE] [--out DIR] [--only MAP] [--set name=value]")?,
+    );
     let json = args.iter().position(|a| a == "--json").and_then(|k| args.get(k + 1)).cloned();
-    let png = args.iter().position(|a| a == "--png").and_then(|k| args.get(k + 1)).map(PathBuf::from);
+    let png = args.iter().position(|a| a == "--out").and_then(|k| args.get(k + 1)).map(PathBuf::from);
     let only = args.iter().position(|a| a == "--only").and_then(|k| args.get(k + 1)).cloned();
     let mut params = Params::default();
     // `--set name=value`, for parameter studies.
@@ -90,7 +93,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             n += 1.0;
             times.push(ms);
             if let Some(d) = &png {
-                write_png(&d.join(format!("{m}{variant}.png")), &seg.labels, &truth, img.width, img.height)?;
+                let shades: Vec<u8> = raster.free.iter().map(|&f| if f { 255 } else { 60 }).collect();
+                stam::render::draw_rooms(&d.join(format!("{m}{variant}.png")), &seg, &shades)?;
+                let labels = d.join(format!("{m}{variant}_labels.png"));
+                stam::formats::labels::write_label_png(&labels, seg.width, seg.height, &seg.labels)?;
             }
             rows.push(serde_json::json!({"map": m, "furniture": !variant.is_empty(), "recall": s.recall,
                 "precision": s.precision, "segments": s.segments, "rooms": s.rooms, "ms": ms}));
@@ -108,36 +114,5 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(f) = json {
         std::fs::write(f, serde_json::to_string_pretty(&rows)?)?;
     }
-    Ok(())
-}
-
-/// Predicted rooms in colours, ground-truth borders (cells whose ground-truth room differs
-/// from a neighbour's) in black, row 0 at the top.
-fn write_png(
-    path: &std::path::Path,
-    labels: &[u32],
-    truth: &[u32],
-    w: usize,
-    h: usize,
-) -> Result<(), Box<dyn std::error::Error>> {
-    let mut img = image::RgbImage::new(w as u32, h as u32);
-    for j in 0..h {
-        for i in 0..w {
-            let a = j * w + i;
-            let l = labels[a];
-            let mut c = if l == 0 {
-                [255, 255, 255]
-            } else {
-                let x = (l as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 40;
-                [64 + (x & 0x7f) as u8, 64 + ((x >> 8) & 0x7f) as u8, 64 + ((x >> 16) & 0x7f) as u8]
-            };
-            let edge = (i + 1 < w && truth[a + 1] != truth[a]) || (j + 1 < h && truth[a + w] != truth[a]);
-            if edge && truth[a] != 0 {
-                c = [0, 0, 0];
-            }
-            img.put_pixel(i as u32, (h - 1 - j) as u32, image::Rgb(c));
-        }
-    }
-    img.save(path)?;
     Ok(())
 }

@@ -6,16 +6,19 @@
 //! | --- | --- |
 //! | `map.rs` | affordance, cost and gain maps over any representation, with people, robot, goal and path |
 //! | `anim.rs` | animated GIFs of maps over time, a frame at a time |
+//! | `rooms.rs` | room segmentations: rooms in colours, doors, the room graph |
 //! | `chart.rs` | line charts of means with ± standard-deviation bars (experiment results) |
 
 mod anim;
 mod chart;
 mod map;
+mod rooms;
 
 pub use anim::Animation;
 
 pub use chart::{Chart, Series, draw_charts};
 pub use map::{Overlay, Panel, draw_map, draw_panel_rows, draw_panels};
+pub use rooms::{draw_rooms, grid_shades};
 
 use plotters::prelude::*;
 use std::path::Path;

@@ -8,8 +8,9 @@ use std::sync::Arc;
 
 /// The room graph of a segmentation. Room places are named `room-<id>` and labelled with
 /// `labels[id - 1]` when given (empty strings mean no label); door places are `door-<k>`,
-/// labelled "door". Edges go both ways, room → door → room, each as long as the straight line
-/// between its places. With `grid`, the graph keeps it for line of sight.
+/// labelled "door". Edges go both ways, room → door → room, each as long as the shortest walk
+/// inside the room from its anchor to the door ([`Segmentation::door_distances`]; the straight
+/// line where the room is in pieces). With `grid`, the graph keeps it for line of sight.
 pub fn room_graph(
     seg: &Segmentation,
     labels: &[String],
@@ -23,15 +24,20 @@ pub fn room_graph(
         p.properties.insert("area_m2".into(), format!("{:.3}", r.area));
         topo.add_place(p)?;
     }
-    for (k, d) in seg.doors.iter().enumerate() {
+    let lengths = seg.door_distances();
+    for (k, (d, len)) in seg.doors.iter().zip(lengths).enumerate() {
         let name = format!("door-{k}");
         let mut p =
             Place::new(name.clone(), crate::geom::Pose2::new(d.position.x, d.position.y, 0.0), 0.5 * d.width);
         p.label = Some("door".into());
         p.properties.insert("width_m".into(), format!("{:.3}", d.width));
         topo.add_place(p)?;
-        for r in [d.rooms.0, d.rooms.1] {
-            topo.add_corridor(&room_name(r), &name, Link::default())?;
+        for (r, l) in [(d.rooms.0, len.0), (d.rooms.1, len.1)] {
+            // The walk inside the room, never shorter than the straight line (the cells'
+            // centres are up to half a cell from the places).
+            let straight = seg.rooms[r as usize - 1].anchor.dist(d.position);
+            let length = if l.is_finite() { Some(l.max(straight)) } else { None };
+            topo.add_corridor(&room_name(r), &name, Link { length, ..Link::default() })?;
         }
     }
     if topo.is_empty() {

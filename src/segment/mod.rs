@@ -40,9 +40,10 @@
 //! [`Segmentation::labels`] is row-major with row 0 at the grid's bottom (y up), as
 //! [`crate::space::GridSpace`] stores cells; [`score`] scores it against a ground truth;
 //! [`graph`] turns it into a room graph for the topological backend, and
-//! [`Segmentation::room_space`] into a [`crate::space::RoomSpace`].
+//! [`export`] into a [`crate::space::RoomSpace`] or a world's RON `Rooms` block.
 
 pub mod clutter;
+pub mod export;
 pub mod graph;
 mod regions;
 pub mod runs;
@@ -192,6 +193,9 @@ pub struct FoundDoor {
     pub width: f64,
     /// The two rooms, by id, lower first.
     pub rooms: (u32, u32),
+    /// A cell of each room at the opening (row-major index, the nearest to its centre), in the
+    /// order of `rooms`.
+    pub cells: (usize, usize),
 }
 
 /// The result of [`segment`].
@@ -212,8 +216,8 @@ pub struct Segmentation {
 }
 
 impl Segmentation {
-    /// The room at a world point, if any.
-    pub fn room_at(&self, p: Point2) -> Option<u32> {
+    /// The cell (row-major index) at a world point, if it is on the raster.
+    pub fn cell_at(&self, p: Point2) -> Option<usize> {
         let (s, c) = self.frame.yaw.sin_cos();
         let (dx, dy) = (p.x - self.frame.origin.x, p.y - self.frame.origin.y);
         let (fx, fy) =
@@ -222,11 +226,21 @@ impl Segmentation {
             return None;
         }
         let (i, j) = (fx as usize, fy as usize);
-        if i >= self.width || j >= self.height {
-            return None;
-        }
-        let l = self.labels[j * self.width + i];
+        (i < self.width && j < self.height).then_some(j * self.width + i)
+    }
+
+    /// The room at a world point, if any.
+    pub fn room_at(&self, p: Point2) -> Option<u32> {
+        let l = self.labels[self.cell_at(p)?];
         (l > 0).then_some(l)
+    }
+
+    /// Per door, the length in metres of the shortest path inside each of its two rooms
+    /// from the room's anchor to the door's cell on that side (8-connected moves over the
+    /// room's cells, diagonal steps √2 long), in the order of the door's `rooms`. Infinite where
+    /// the anchor and the door are in separate pieces of a room.
+    pub fn door_distances(&self) -> Vec<(f64, f64)> {
+        regions::door_distances(self)
     }
 }
 

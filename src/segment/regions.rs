@@ -157,49 +157,47 @@ fn largest_piece_starts(labels: &[u32], w: usize, h: usize, count: usize) -> Vec
     best.into_iter().map(|(_, s)| s).collect()
 }
 
-/// The 8 neighbours, clockwise (y up) from west.
-const NEIGHBOURS: [(isize, isize); 8] =
-    [(-1, 0), (-1, 1), (0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1)];
-
-/// The outer boundary of the piece of `labels[start]` that holds `start` (its first cell in
-/// raster order), traced by Moore-neighbour tracing through boundary cell centres, simplified
-/// by Douglas–Peucker to within one cell, counter-clockwise.
+/// The outer boundary of the 8-connected piece of `labels[start]` that holds `start` (its first
+/// cell in raster order), along the cells' edges (crack following, the piece on the left), so
+/// that neighbouring rooms share their borders; simplified by Douglas–Peucker to within half a
+/// cell, counter-clockwise.
 fn outline(labels: &[u32], w: usize, h: usize, start: usize, frame: Frame) -> Vec<Point2> {
     let l = labels[start];
     let inside = |i: isize, j: isize| {
         i >= 0 && j >= 0 && (i as usize) < w && (j as usize) < h && labels[j as usize * w + i as usize] == l
     };
-    let s = ((start % w) as isize, (start / w) as isize);
-    // One step of the trace: from boundary cell `p`, whose outside neighbour in direction
-    // `back` was examined last, the next boundary cell clockwise and its own `back`.
-    let step = |p: (isize, isize), back: usize| {
-        (1..=8).find_map(|t| {
-            let k = (back + t) % 8;
-            let q = (p.0 + NEIGHBOURS[k].0, p.1 + NEIGHBOURS[k].1);
-            inside(q.0, q.1).then(|| {
-                let prev = NEIGHBOURS[(k + 7) % 8];
-                let o = (p.0 + prev.0 - q.0, p.1 + prev.1 - q.1);
-                (q, NEIGHBOURS.iter().position(|&d| d == o).unwrap_or(0))
-            })
-        })
+    // Directions E, N, W, S; a left turn is +1.
+    const DIR: [(isize, isize); 4] = [(1, 0), (0, 1), (-1, 0), (0, -1)];
+    // The cells ahead-left and ahead-right of a corner (x, y) heading in each direction.
+    let ahead = |x: isize, y: isize, d: usize| match d {
+        0 => ((x, y), (x, y - 1)),
+        1 => ((x - 1, y), (x, y)),
+        2 => ((x - 1, y - 1), (x - 1, y)),
+        _ => ((x, y - 1), (x - 1, y - 1)),
     };
-    // Entered from the west (outside: `start` is the piece's first cell in raster order).
-    let mut ring = vec![s];
-    if let Some(first) = step(s, 0) {
-        // Jacob's stopping rule: the trace is done when it makes its first move again.
-        let (mut p, mut back) = first;
-        for _ in 0..8 * labels.len() + 8 {
-            ring.push(p);
-            let Some(next) = step(p, back) else { break };
-            if ring.len() > 1 && p == s && next == first {
-                ring.pop();
-                break;
-            }
-            (p, back) = next;
+    let s = ((start % w) as isize, (start / w) as isize);
+    // `start` is the piece's lowest-leftmost cell: its bottom edge is on the outer boundary.
+    let (mut v, mut d) = (s, 0usize);
+    let mut ring: Vec<(f64, f64)> = Vec::new();
+    for _ in 0..4 * labels.len() + 4 {
+        v = (v.0 + DIR[d].0, v.1 + DIR[d].1);
+        let (fl, fr) = ahead(v.0, v.1, d);
+        let nd = if inside(fr.0, fr.1) {
+            (d + 3) % 4
+        } else if inside(fl.0, fl.1) {
+            d
+        } else {
+            (d + 1) % 4
+        };
+        if nd != d {
+            ring.push((v.0 as f64, v.1 as f64));
+        }
+        d = nd;
+        if v == s && d == 0 {
+            break;
         }
     }
-    let pts: Vec<(f64, f64)> = ring.iter().map(|&(i, j)| (i as f64 + 0.5, j as f64 + 0.5)).collect();
-    let mut simple = simplify_ring(&pts, 1.0);
+    let mut simple = simplify_ring(&ring, 0.5);
     if signed_area(&simple) < 0.0 {
         simple.reverse();
     }
@@ -309,8 +307,73 @@ fn find_doors(labels: &[u32], w: usize, h: usize, frame: Frame, params: &Params)
                 continue;
             }
             let m = run.len() as f64;
-            doors.push(FoundDoor { position: frame.at(sx / m, sy / m), width, rooms: (lo, hi) });
+            let (cx, cy) = (sx / m, sy / m);
+            // The run's cell nearest the centre, and its neighbour across the border.
+            let near = run
+                .iter()
+                .map(|&t| cells[t])
+                .min_by(|&a, &b| {
+                    let d =
+                        |c: usize| ((c % w) as f64 + 0.5 - cx).powi(2) + ((c / w) as f64 + 0.5 - cy).powi(2);
+                    d(a).total_cmp(&d(b)).then(a.cmp(&b))
+                })
+                .unwrap_or(cells[run[0]]);
+            let (i, j) = (near % w, near / w);
+            let across = [
+                (i + 1 < w).then(|| near + 1),
+                (j + 1 < h).then(|| near + w),
+                i.checked_sub(1).map(|_| near - 1),
+                j.checked_sub(1).map(|_| near - w),
+            ]
+            .into_iter()
+            .flatten()
+            .find(|&q| labels[q] == hi)
+            .unwrap_or(near);
+            doors.push(FoundDoor {
+                position: frame.at(cx, cy),
+                width,
+                rooms: (lo, hi),
+                cells: (near, across),
+            });
         }
     }
     doors
+}
+
+/// See [`Segmentation::door_distances`]: one Dijkstra per room from its anchor over its cells.
+pub fn door_distances(seg: &super::Segmentation) -> Vec<(f64, f64)> {
+    use std::collections::BinaryHeap;
+    let (w, h) = (seg.width, seg.height);
+    let res = seg.frame.resolution;
+    let mut dist = vec![f64::INFINITY; w * h];
+    let mut heap: BinaryHeap<(Reverse<u64>, usize)> = BinaryHeap::new();
+    for room in &seg.rooms {
+        let Some(a) = seg.cell_at(room.anchor).filter(|&a| seg.labels[a] == room.id) else { continue };
+        dist[a] = 0.0;
+        heap.push((Reverse(0), a));
+        while let Some((Reverse(dk), a)) = heap.pop() {
+            let d = f64::from_bits(dk);
+            if d > dist[a] {
+                continue;
+            }
+            let (i, j) = ((a % w) as isize, (a / w) as isize);
+            for (di, dj) in [(-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (1, -1), (-1, 1), (1, 1)] {
+                let (ni, nj) = (i + di, j + dj);
+                if ni < 0 || nj < 0 || ni as usize >= w || nj as usize >= h {
+                    continue;
+                }
+                let q = nj as usize * w + ni as usize;
+                if seg.labels[q] != room.id {
+                    continue;
+                }
+                let nd = d + if di != 0 && dj != 0 { std::f64::consts::SQRT_2 } else { 1.0 };
+                if nd < dist[q] {
+                    dist[q] = nd;
+                    // Non-negative floats order as their bit patterns.
+                    heap.push((Reverse(nd.to_bits()), q));
+                }
+            }
+        }
+    }
+    seg.doors.iter().map(|d| (dist[d.cells.0] * res, dist[d.cells.1] * res)).collect()
 }

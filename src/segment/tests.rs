@@ -196,3 +196,36 @@ fn parameters_out_of_range_are_errors() {
     let e = segment(&r, bad, &Params::default()).unwrap_err();
     assert_eq!(e.what, "resolution");
 }
+
+#[test]
+fn a_segmentation_becomes_rooms_a_room_graph_and_a_world_block() {
+    use crate::space::Space;
+    let s = run(&two_rooms());
+    let labels = export::labels_at(&s, &[(Point2::new(8.0, 2.0), "kitchen".into())]).unwrap();
+    assert_eq!(labels, vec!["room".to_string(), "kitchen".to_string()]);
+    assert!(export::labels_at(&s, &[(Point2::new(50.0, 2.0), "x".into())]).is_err());
+    let rooms = export::room_space(&s, &labels).unwrap();
+    assert_eq!(rooms.len(), 2);
+    let k = rooms.locate(Point2::new(8.0, 2.0)).unwrap();
+    assert_eq!(rooms.label(k), Some("kitchen"));
+    assert!(rooms.line_of_sight(Point2::new(2.0, 2.5), Point2::new(8.0, 2.5)), "through the door");
+    assert!(!rooms.line_of_sight(Point2::new(2.0, 4.5), Point2::new(8.0, 4.5)), "through the wall");
+    let g = graph::room_graph(&s, &labels, None).unwrap();
+    assert_eq!(g.len(), 3, "two rooms and a door");
+    let mut out = Vec::new();
+    g.neighbours(0, &mut out);
+    assert_eq!(out.len(), 1);
+    // The walk from a room's anchor to the door is at least the straight line, and about it in
+    // an empty square room.
+    let straight = s.rooms[0].anchor.dist(s.doors[0].position);
+    assert!(
+        out[0].length >= straight - 1e-9 && out[0].length < straight * 1.15 + 0.1,
+        "{out:?} vs {straight}"
+    );
+    let (a, b) = s.door_distances()[0];
+    assert!(a.is_finite() && b.is_finite());
+    let block = export::rooms_block(&s, "found", &labels).unwrap();
+    assert!(block.starts_with("Rooms("), "{block}");
+    let back: crate::world::schema::SpaceSpec = ron::from_str(&block).unwrap();
+    assert_eq!(back.name(), "found");
+}

@@ -172,6 +172,16 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
                 _ => None,
             })
         };
+        // The rooms found in a grid, and their labels given by pointing.
+        let segment_for = |g: &GridSpace, labels: &[schema::PointLabel], params: crate::segment::Params| {
+            let seg = crate::segment::segment_grid(g, &params).map_err(|e| here(e.to_string()))?;
+            if seg.rooms.is_empty() {
+                return Err(here("no room found in the grid (is it all walls or unknown?)".into()));
+            }
+            let points: Vec<_> = labels.iter().map(|l| (l.at, l.label.clone())).collect();
+            let names = crate::segment::export::labels_at(&seg, &points).map_err(|m| here(m))?;
+            Ok((seg, names))
+        };
         let built = match spec {
             SpaceSpec::Grid { resolution, origin, rows, free, unknown, labels, .. } => {
                 let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
@@ -247,9 +257,31 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
                 let cost = crate::costmap::costmap(&*g, &inflation);
                 Built::Topo(topo_from_grid(g, *spacing, Some(&cost)).map_err(|e| here(e.to_string()))?)
             }
-            SpaceSpec::RoomsFromGrid { grid, rooms, min_door_width, .. } => {
+            SpaceSpec::RoomsFromGrid { grid, rooms, min_door_width, labels, segmentation, .. } => {
                 let g = grid_named(grid).ok_or_else(|| here(format!("no grid named '{grid}' before it")))?;
-                Built::Rooms(rooms_from_grid(&g, rooms, *min_door_width).map_err(|e| here(e.to_string()))?)
+                if rooms.is_empty() {
+                    let (seg, names) = segment_for(&g, labels, segmentation.params(*min_door_width))?;
+                    Built::Rooms(
+                        crate::segment::export::room_space(&seg, &names).map_err(|e| here(e.to_string()))?,
+                    )
+                } else {
+                    if !labels.is_empty() {
+                        return Err(here(
+                            "`labels` are for found rooms; outlines carry their own label".into(),
+                        ));
+                    }
+                    Built::Rooms(
+                        rooms_from_grid(&g, rooms, *min_door_width).map_err(|e| here(e.to_string()))?,
+                    )
+                }
+            }
+            SpaceSpec::RoomGraph { grid, min_door_width, labels, segmentation, .. } => {
+                let g = grid_named(grid).ok_or_else(|| here(format!("no grid named '{grid}' before it")))?;
+                let (seg, names) = segment_for(&g, labels, segmentation.params(*min_door_width))?;
+                Built::Topo(
+                    crate::segment::graph::room_graph(&seg, &names, Some(g))
+                        .map_err(|e| here(e.to_string()))?,
+                )
             }
         };
         edge_models.push(models_here.take());

@@ -149,18 +149,79 @@ pub enum SpaceSpec {
         /// Lattice spacing, metres.
         spacing: f64,
     },
-    /// Rooms laid over a grid of this world, doors found in shared walls.
+    /// Rooms of a grid of this world: laid over it as outlines (doors found in shared walls),
+    /// or, with `rooms: []`, found in it ([`crate::segment`]).
     RoomsFromGrid {
         /// Name.
         name: String,
         /// The grid's name.
         grid: String,
-        /// The outlines.
+        /// The outlines; none to segment the grid.
+        #[serde(default)]
         rooms: Vec<RoomOutline>,
         /// Smallest gap that counts as a door, metres.
         #[serde(default = "door_width")]
         min_door_width: f64,
+        /// Labels of found rooms, by pointing at them (rooms given as outlines carry their own).
+        #[serde(default)]
+        labels: Vec<PointLabel>,
+        /// Segmentation parameters other than the narrowest door.
+        #[serde(default)]
+        segmentation: SegmentationSpec,
     },
+    /// The room graph of a grid of this world: the rooms found in it ([`crate::segment`]), one
+    /// place per room and one per door, edges through the doors as long as the walk inside the
+    /// room. The grid gives line of sight.
+    RoomGraph {
+        /// Name.
+        name: String,
+        /// The grid's name.
+        grid: String,
+        /// Smallest gap that counts as a door, metres.
+        #[serde(default = "door_width")]
+        min_door_width: f64,
+        /// Labels of the rooms, by pointing at them.
+        #[serde(default)]
+        labels: Vec<PointLabel>,
+        /// Segmentation parameters other than the narrowest door.
+        #[serde(default)]
+        segmentation: SegmentationSpec,
+    },
+}
+
+/// A label given to the room that holds a point.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointLabel {
+    /// A point in the room.
+    pub at: Point2,
+    /// The label.
+    pub label: String,
+}
+
+/// Parameters of the room segmentation ([`crate::segment::Params`]); each defaults to the
+/// library's default.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentationSpec {
+    /// Rooms with less floor than this (m²) join a neighbour.
+    #[serde(default)]
+    pub min_room_area: Option<f64>,
+    /// Widest passage, metres, that separates two rooms.
+    #[serde(default)]
+    pub max_door_width: Option<f64>,
+}
+
+impl SegmentationSpec {
+    /// The parameters, with `min_door_width` as the narrowest door.
+    pub fn params(&self, min_door_width: f64) -> crate::segment::Params {
+        let d = crate::segment::Params::default();
+        crate::segment::Params {
+            min_room_area: self.min_room_area.unwrap_or(d.min_room_area),
+            door_width: (min_door_width, self.max_door_width.unwrap_or(d.door_width.1)),
+            ..d
+        }
+    }
 }
 
 fn dot() -> String {
@@ -187,7 +248,8 @@ impl SpaceSpec {
             | SpaceSpec::Tmap2 { name, .. }
             | SpaceSpec::RouteGraph { name, .. }
             | SpaceSpec::GraphFromGrid { name, .. }
-            | SpaceSpec::RoomsFromGrid { name, .. } => name,
+            | SpaceSpec::RoomsFromGrid { name, .. }
+            | SpaceSpec::RoomGraph { name, .. } => name,
         }
     }
 }

@@ -146,18 +146,6 @@ enum RobotCommand {
     },
 }
 
-#[derive(Subcommand)]
-enum MapCommand {
-    /// Size, resolution and free / occupied / unknown counts of a map_server YAML + image.
-    Info {
-        /// The map's YAML file.
-        map: PathBuf,
-        /// Print as JSON.
-        #[arg(long)]
-        json: bool,
-    },
-}
-
 /// A failure caused by the user's input: exit code 2.
 #[derive(Debug)]
 struct BadInput(String);
@@ -180,11 +168,13 @@ macro_rules! say {
 
 mod experiment;
 mod learn;
+mod map;
 mod play;
 mod run;
 mod temporal;
 
 use learn::LearnCommand;
+use map::MapCommand;
 use run::run_world;
 
 pub(crate) fn bad(e: impl std::fmt::Display) -> anyhow::Error {
@@ -322,39 +312,6 @@ fn run(cli: Cli) -> Result<ExitCode> {
             )?;
             Ok(ExitCode::SUCCESS)
         }
-        Command::Map { command: MapCommand::Info { map, json } } => {
-            let m = stam::formats::rosmap::read(&map, stam::space::UnknownPolicy::Lethal).map_err(bad_at)?;
-            let c = stam::formats::rosmap::counts(&m.grid);
-            let (res, o) = (m.grid.resolution(), m.grid.origin());
-            if json {
-                let v = serde_json::json!({
-                    "map": map.display().to_string(), "image": m.image.display().to_string(),
-                    "width": c.width, "height": c.height, "resolution": res, "origin": [o.x, o.y, m.grid.yaw()],
-                    "mode": m.yaml.mode.clone().unwrap_or_else(|| "trinary".into()),
-                    "free": c.free, "scaled": c.scaled, "occupied": c.occupied, "unknown": c.unknown,
-                });
-                say!("{}", serde_json::to_string_pretty(&v)?)?;
-            } else {
-                say!(
-                    "{}: {}×{} cells at {res} m ({:.2} m × {:.2} m), origin ({}, {}, yaw {})",
-                    map.display(),
-                    c.width,
-                    c.height,
-                    c.width as f64 * res,
-                    c.height as f64 * res,
-                    o.x,
-                    o.y,
-                    m.grid.yaw()
-                )?;
-                say!(
-                    "free {}   scaled cost {}   occupied {}   unknown {}",
-                    c.free,
-                    c.scaled,
-                    c.occupied,
-                    c.unknown
-                )?;
-            }
-            Ok(ExitCode::SUCCESS)
-        }
+        Command::Map { command } => map::run(command),
     }
 }
