@@ -26,7 +26,7 @@ pub fn grid_shades(grid: &crate::space::GridSpace) -> Vec<u8> {
 /// A distinct, fairly light colour for room `id` (hues by the golden angle).
 fn room_colour(id: u32) -> [u8; 3] {
     let hue = (id as f64 * 0.618_033_988_75).fract() * 6.0;
-    let (s, v) = (0.55, if id % 2 == 0 { 0.95 } else { 0.80 });
+    let (s, v) = (0.55, if id.is_multiple_of(2) { 0.95 } else { 0.80 });
     let c = v * s;
     let x = c * (1.0 - (hue % 2.0 - 1.0).abs());
     let (r, g, b) = match hue as u32 {

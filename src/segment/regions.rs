@@ -15,28 +15,29 @@ pub fn finish(raster: &Raster, basins: Basins, frame: Frame, params: &Params) ->
     let b = &basins.basin;
     // Floor cells per basin, and the length of the border between each pair of basins.
     let mut area = vec![0u64; n];
-    let mut border: Vec<HashMap<u32, u32>> = vec![HashMap::new(); n];
+    let mut pairs: Vec<(u32, u32)> = Vec::new();
     for j in 0..h {
-        for i in 0..w {
-            let a = j * w + i;
-            let x = b[a];
+        let row = &b[j * w..(j + 1) * w];
+        for (i, &x) in row.iter().enumerate() {
             if x == u32::MAX {
                 continue;
             }
             area[x as usize] += 1;
-            let mut touch = |y: u32| {
+            let right = if i + 1 < w { row[i + 1] } else { u32::MAX };
+            let up = if j + 1 < h { b[(j + 1) * w + i] } else { u32::MAX };
+            for y in [right, up] {
                 if y != u32::MAX && y != x {
-                    *border[x as usize].entry(y).or_default() += 1;
-                    *border[y as usize].entry(x).or_default() += 1;
+                    pairs.push((x.min(y), x.max(y)));
                 }
-            };
-            if i + 1 < w {
-                touch(b[a + 1]);
-            }
-            if j + 1 < h {
-                touch(b[a + w]);
             }
         }
+    }
+    pairs.sort_unstable();
+    let mut border: Vec<HashMap<u32, u32>> = vec![HashMap::new(); n];
+    for run in pairs.chunk_by(|p, q| p == q) {
+        let (x, y) = run[0];
+        border[x as usize].insert(y, run.len() as u32);
+        border[y as usize].insert(x, run.len() as u32);
     }
     // Basins below the minimum floor join the neighbour they share most border with,
     // smallest first; a small basin with no neighbour is no room.
@@ -98,7 +99,7 @@ pub fn finish(raster: &Raster, basins: Basins, frame: Frame, params: &Params) ->
         }
         labels[a] = id_of[r];
     }
-    let rooms = measure_rooms(&labels, w, h, next as usize, &basins.clearance, frame);
+    let rooms = measure_rooms(&labels, w, h, next as usize, &basins, frame);
     let doors = find_doors(&labels, w, h, frame, params);
     Segmentation { width: w, height: h, frame, labels, rooms, doors }
 }
@@ -109,23 +110,26 @@ fn measure_rooms(
     w: usize,
     h: usize,
     count: usize,
-    clearance: &[f32],
+    basins: &Basins,
     frame: Frame,
 ) -> Vec<FoundRoom> {
     let res = frame.resolution;
     let mut cells = vec![0usize; count];
     let mut sum = vec![(0.0f64, 0.0f64); count];
-    let mut anchor = vec![(f32::NEG_INFINITY, 0usize); count];
-    for (a, &l) in labels.iter().enumerate() {
-        if l == 0 {
-            continue;
-        }
-        let k = l as usize - 1;
-        cells[k] += 1;
-        sum[k].0 += (a % w) as f64 + 0.5;
-        sum[k].1 += (a / w) as f64 + 0.5;
-        if clearance[a] > anchor[k].0 {
-            anchor[k] = (clearance[a], a);
+    let mut anchor = vec![(0u32, usize::MAX); count];
+    for j in 0..h {
+        for (i, &l) in labels[j * w..(j + 1) * w].iter().enumerate() {
+            if l == 0 {
+                continue;
+            }
+            let k = l as usize - 1;
+            cells[k] += 1;
+            sum[k].0 += i as f64 + 0.5;
+            sum[k].1 += j as f64 + 0.5;
+            let c = basins.clearance2(i, j);
+            if c > anchor[k].0 || anchor[k].1 == usize::MAX {
+                anchor[k] = (c, j * w + i);
+            }
         }
     }
     let starts = largest_piece_starts(labels, w, h, count);
@@ -276,7 +280,9 @@ fn find_doors(labels: &[u32], w: usize, h: usize, frame: Frame, params: &Params)
     for ((lo, hi), mut cells) in sides {
         cells.sort_unstable();
         cells.dedup();
+        // 8-connected runs of the sorted cells: neighbours found by binary search.
         let mut seen = vec![false; cells.len()];
+        let wi = w as isize;
         for s in 0..cells.len() {
             if seen[s] {
                 continue;
@@ -285,9 +291,16 @@ fn find_doors(labels: &[u32], w: usize, h: usize, frame: Frame, params: &Params)
             let mut run = vec![s];
             let mut k = 0;
             while k < run.len() {
-                let (ci, cj) = ((cells[run[k]] % w) as isize, (cells[run[k]] / w) as isize);
-                for (t, &c) in cells.iter().enumerate() {
-                    if !seen[t] && ((c % w) as isize - ci).abs() <= 1 && ((c / w) as isize - cj).abs() <= 1 {
+                let c = cells[run[k]] as isize;
+                let (ci, cj) = (c % wi, c / wi);
+                for (di, dj) in [(-1, -1), (0, -1), (1, -1), (-1, 0), (1, 0), (-1, 1), (0, 1), (1, 1)] {
+                    let (ni, nj) = (ci + di, cj + dj);
+                    if ni < 0 || nj < 0 || ni >= wi || nj as usize >= h {
+                        continue;
+                    }
+                    if let Ok(t) = cells.binary_search(&((nj * wi + ni) as usize))
+                        && !seen[t]
+                    {
                         seen[t] = true;
                         run.push(t);
                     }

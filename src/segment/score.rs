@@ -57,18 +57,62 @@ pub fn score(predicted: &[u32], truth: &[u32], min_cells: usize) -> Score {
         m
     };
     let (ps, gs) = (count(predicted), count(truth));
-    let mut overlap: HashMap<(u32, u32), usize> = HashMap::new();
-    for (&p, &g) in predicted.iter().zip(truth) {
-        if ps.contains_key(&p) && gs.contains_key(&g) {
-            *overlap.entry((p, g)).or_default() += 1;
+    // Overlaps counted in a dense table over the kept ids.
+    let dense = |m: &HashMap<u32, usize>, l: &[u32]| {
+        let top = l.iter().copied().max().unwrap_or(0) as usize;
+        let mut idx = vec![u32::MAX; top + 1];
+        let mut ids: Vec<u32> = m.keys().copied().collect();
+        ids.sort_unstable();
+        for (k, &id) in ids.iter().enumerate() {
+            idx[id as usize] = k as u32;
         }
+        (idx, ids)
+    };
+    let ((pi, pid), (gi, gid)) = (dense(&ps, predicted), dense(&gs, truth));
+    let mut overlap = vec![0usize; pid.len() * gid.len()];
+    if pid.len() * gid.len() <= 1 << 24 {
+        for (&p, &g) in predicted.iter().zip(truth) {
+            let (a, b) = (pi[p as usize], gi[g as usize]);
+            if a != u32::MAX && b != u32::MAX {
+                overlap[a as usize * gid.len() + b as usize] += 1;
+            }
+        }
+    } else {
+        // Too many ids for a table: only the pairs that occur.
+        overlap.clear();
+        let mut pairs: HashMap<(u32, u32), usize> = HashMap::new();
+        for (&p, &g) in predicted.iter().zip(truth) {
+            let (a, b) = (pi[p as usize], gi[g as usize]);
+            if a != u32::MAX && b != u32::MAX {
+                *pairs.entry((a, b)).or_default() += 1;
+            }
+        }
+        return finish_score(
+            &ps,
+            &gs,
+            &pid,
+            &gid,
+            pairs.into_iter().map(|((a, b), o)| (a as usize, b as usize, o)),
+        );
     }
+    let n = gid.len();
+    finish_score(&ps, &gs, &pid, &gid, overlap.iter().enumerate().map(|(k, &o)| (k / n, k % n, o)))
+}
+
+/// Recall and precision from the overlaps (dense predicted index, dense truth index, cells).
+fn finish_score(
+    ps: &HashMap<u32, usize>,
+    gs: &HashMap<u32, usize>,
+    pid: &[u32],
+    gid: &[u32],
+    overlaps: impl Iterator<Item = (usize, usize, usize)>,
+) -> Score {
     let mut best_p: HashMap<u32, usize> = HashMap::new();
     let mut best_g: HashMap<u32, usize> = HashMap::new();
-    for (&(p, g), &o) in &overlap {
-        let bp = best_p.entry(p).or_default();
+    for (a, b, o) in overlaps {
+        let bp = best_p.entry(pid[a]).or_default();
         *bp = (*bp).max(o);
-        let bg = best_g.entry(g).or_default();
+        let bg = best_g.entry(gid[b]).or_default();
         *bg = (*bg).max(o);
     }
     let mean = |sizes: &HashMap<u32, usize>, best: &HashMap<u32, usize>| {
@@ -79,8 +123,8 @@ pub fn score(predicted: &[u32], truth: &[u32], min_cells: usize) -> Score {
             / sizes.len() as f64
     };
     Score {
-        recall: if gs.is_empty() && ps.is_empty() { 1.0 } else { mean(&gs, &best_g) },
-        precision: if gs.is_empty() && ps.is_empty() { 1.0 } else { mean(&ps, &best_p) },
+        recall: if gs.is_empty() && ps.is_empty() { 1.0 } else { mean(gs, &best_g) },
+        precision: if gs.is_empty() && ps.is_empty() { 1.0 } else { mean(ps, &best_p) },
         segments: ps.len(),
         rooms: gs.len(),
     }

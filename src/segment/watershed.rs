@@ -9,9 +9,24 @@ pub struct Basins {
     pub basin: Vec<u32>,
     /// Number of basins.
     pub count: usize,
-    /// Per cell: clearance, cells (distance from its centre to the nearest obstacle cell's
-    /// centre, the raster's outside counting as obstacle); 0 off the floor.
-    pub clearance: Vec<f32>,
+    /// Squared clearance, cells² (from a cell's centre to the nearest obstacle cell's centre,
+    /// the raster's outside counting as obstacle), over the floor's bounding box padded by one
+    /// cell, in the high half of each value: see [`Basins::clearance2`].
+    cell: Vec<u64>,
+    /// The padded box: its width and the raster cell at its (1, 1).
+    pad_w: usize,
+    corner: (usize, usize),
+}
+
+impl Basins {
+    /// Squared clearance of raster cell `(i, j)`, cells²; 0 off the floor.
+    pub fn clearance2(&self, i: usize, j: usize) -> u32 {
+        let (i0, j0) = self.corner;
+        if i < i0 || j < j0 {
+            return 0;
+        }
+        self.cell.get((j - j0 + 1) * self.pad_w + (i - i0 + 1)).map_or(0, |&c| (c >> 32) as u32)
+    }
 }
 
 struct Forest {
@@ -34,13 +49,12 @@ impl Forest {
 /// Floods `floor` (row-major, `w` × `h`) from its clearance maxima down.
 pub fn flood(w: usize, h: usize, floor: &[bool], resolution: f64, params: &Params) -> Basins {
     let mut basin = vec![u32::MAX; w * h];
-    let mut clearance = vec![0.0f32; w * h];
     // Work on the floor's bounding box (maps carry wide margins of unknown space), padded by
     // one obstacle cell on every side: rooms that touch the border end there, and the
     // neighbours of a cell are always in bounds.
     let rows: Vec<usize> = (0..h).filter(|&j| floor[j * w..(j + 1) * w].contains(&true)).collect();
     let (Some(&j0), Some(&j1)) = (rows.first(), rows.last()) else {
-        return Basins { basin, count: 0, clearance };
+        return Basins { basin, count: 0, cell: Vec::new(), pad_w: 0, corner: (0, 0) };
     };
     let i0 = (j0..=j1).filter_map(|j| floor[j * w..(j + 1) * w].iter().position(|&x| x)).min().unwrap_or(0);
     let i1 = (j0..=j1).filter_map(|j| floor[j * w..(j + 1) * w].iter().rposition(|&x| x)).max().unwrap_or(0);
@@ -77,7 +91,11 @@ pub fn flood(w: usize, h: usize, floor: &[bool], resolution: f64, params: &Param
     let door_max = params.door_width.1 / resolution;
     let ratio = params.saddle_ratio;
     let depth = params.min_depth / resolution;
-    let mut label = vec![u32::MAX; pw * ph];
+    // Per padded cell, its squared clearance (high half) and its basin (low half, `NONE` until
+    // flooded): the neighbours of a cell are read with one load each.
+    const NONE: u64 = u32::MAX as u64;
+    let mut cell: Vec<u64> = key.iter().map(|&k| (k as u64) << 32 | NONE).collect();
+    drop(key);
     let mut f = Forest { parent: Vec::new(), peak: Vec::new() };
     let pwi = pw as isize;
     let offsets = [-pwi - 1, -pwi, -pwi + 1, -1, 1, pwi - 1, pwi, pwi + 1];
@@ -86,39 +104,38 @@ pub fn flood(w: usize, h: usize, floor: &[bool], resolution: f64, params: &Param
         let a = a as usize;
         // The neighbour of greatest clearance (steepest ascent) gives the cell its basin; the
         // first found wins ties. Most cells see one basin only and skip the rest.
-        let mut up: Option<(u32, u32)> = None;
+        let mut up: u64 = NONE;
         let mut single = true;
         for &o in &offsets {
-            let q = (a as isize + o) as usize;
-            let l = label[q];
-            if l == u32::MAX {
+            let c = cell[(a as isize + o) as usize];
+            if c & NONE == NONE {
                 continue;
             }
-            match up {
-                None => up = Some((key[q], l)),
-                Some((k, l0)) => {
-                    single &= l == l0;
-                    if key[q] > k {
-                        up = Some((key[q], l));
-                    }
+            if up == NONE {
+                up = c;
+            } else {
+                single &= (c as u32) == (up as u32);
+                if c >> 32 > up >> 32 {
+                    up = c;
                 }
             }
         }
-        let Some((_, l0)) = up else {
+        let k = (cell[a] >> 32) as u32;
+        if up == NONE {
             let id = f.parent.len() as u32;
             f.parent.push(id);
-            f.peak.push(key[a]);
-            label[a] = id;
+            f.peak.push(k);
+            cell[a] = (k as u64) << 32 | id as u64;
             continue;
-        };
-        let r0 = f.find(l0);
-        label[a] = r0;
+        }
+        let r0 = f.find(up as u32);
+        cell[a] = (k as u64) << 32 | r0 as u64;
         if single {
             continue;
         }
         roots.clear();
         for &o in &offsets {
-            let l = label[(a as isize + o) as usize];
+            let l = cell[(a as isize + o) as usize] as u32;
             if l != u32::MAX {
                 let r = f.find(l);
                 if r != r0 && !roots.contains(&r) {
@@ -127,7 +144,7 @@ pub fn flood(w: usize, h: usize, floor: &[bool], resolution: f64, params: &Param
             }
         }
         // The other basins met here merge into it unless the cell is a door between them.
-        let s = (key[a] as f64).sqrt();
+        let s = (k as f64).sqrt();
         for &r in &roots {
             let r0 = f.find(r0);
             let lo = (f.peak[r as usize].min(f.peak[r0 as usize]) as f64).sqrt();
@@ -145,18 +162,18 @@ pub fn flood(w: usize, h: usize, floor: &[bool], resolution: f64, params: &Param
     for j in 0..bh {
         for i in 0..bw {
             let a = (j + 1) * pw + i + 1;
-            if label[a] == u32::MAX {
+            let l = cell[a] as u32;
+            if l == u32::MAX {
                 continue;
             }
-            let r = f.find(label[a]) as usize;
+            let r = f.find(l) as usize;
             if dense[r] == u32::MAX {
                 dense[r] = count;
                 count += 1;
             }
             let c = (j + j0) * w + i + i0;
             basin[c] = dense[r];
-            clearance[c] = (key[a] as f32).sqrt();
         }
     }
-    Basins { basin, count: count as usize, clearance }
+    Basins { basin, count: count as usize, cell, pad_w: pw, corner: (i0, j0) }
 }

@@ -50,19 +50,19 @@ pub fn squared_distance_transform_u32(
     if w == 0 {
         return g;
     }
-    // A column without obstacle stands for one farther than any distance on the raster.
+    // A column without obstacle stands for one farther than any distance on the raster. Each
+    // row's column distances are copied out and the row is overwritten with its result.
     let far = (w + h + 1) as i64;
-    let mut d = vec![0u32; w * h];
-    d.par_chunks_mut(w).zip(g.par_chunks(w)).for_each_init(
+    g.par_chunks_mut(w).for_each_init(
         || (vec![0i64; w], vec![0usize; w], vec![0usize; w]),
-        |(gi, s, t), (row, col)| {
-            for (x, &c) in gi.iter_mut().zip(col) {
+        |(gi, s, t), row| {
+            for (x, &c) in gi.iter_mut().zip(row.iter()) {
                 *x = if c == u32::MAX { far } else { c as i64 };
             }
             envelope(gi, row, s, t, far);
         },
     );
-    d
+    g
 }
 
 /// Meijster's second phase on one row: `out[x]` = min over i of (x − i)² + g(i)².

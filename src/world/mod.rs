@@ -179,7 +179,7 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
                 return Err(here("no room found in the grid (is it all walls or unknown?)".into()));
             }
             let points: Vec<_> = labels.iter().map(|l| (l.at, l.label.clone())).collect();
-            let names = crate::segment::export::labels_at(&seg, &points).map_err(|m| here(m))?;
+            let names = crate::segment::export::labels_at(&seg, &points).map_err(&here)?;
             Ok((seg, names))
         };
         let built = match spec {

@@ -7,6 +7,7 @@ mod experiment;
 mod fuzz;
 mod learn_reference;
 mod movingai;
+mod rooms;
 mod rosmaps;
 mod scenes;
 mod shared_worlds;

@@ -1,0 +1,204 @@
+//! Rooms found in maps: `stam map rooms` on the bundled ROS map, its errors, the world spaces
+//! built on it, and (ignored: reads `../shared/data`) the room-segmentation benchmark's
+//! targets and the nav2 maps.
+
+use stam::formats::rosmap::GreyImage;
+use stam::segment::{Frame, Params, Raster, score};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn stam(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_stam")).args(args).output().expect("runs")
+}
+
+fn repo(p: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p).display().to_string()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("stam-rooms-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("scratch dir");
+    d
+}
+
+#[test]
+fn map_rooms_finds_the_flat_and_writes_labels_picture_and_a_world_block() {
+    let d = scratch("cli");
+    let labels = d.join("labels.png");
+    let out = stam(&[
+        "map",
+        "rooms",
+        &repo("worlds/apartment-map/apartment.yaml"),
+        "--json",
+        "--out",
+        d.to_str().expect("path"),
+        "--labels-out",
+        labels.to_str().expect("path"),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let rooms = v["rooms"].as_array().expect("rooms");
+    assert_eq!(rooms.len(), 5, "{v}");
+    assert_eq!(v["doors"].as_array().expect("doors").len(), 4, "{v}");
+    let total: f64 = rooms.iter().map(|r| r["area_m2"].as_f64().expect("area")).sum();
+    assert!((80.0..96.0).contains(&total), "floor {total} m² of a 12 m × 8 m flat");
+    // The label image: 16 bits, the map image's size, each room's pixels holding its id.
+    let img = image::open(&labels).expect("label image");
+    assert_eq!(img.color(), image::ColorType::L16);
+    assert_eq!((img.width(), img.height()), (240, 160));
+    let g = img.to_luma16();
+    let ids: std::collections::BTreeSet<u16> = g.pixels().map(|p| p.0[0]).collect();
+    assert_eq!(ids.into_iter().collect::<Vec<_>>(), vec![0, 1, 2, 3, 4, 5]);
+    // Row 0 of the image is the map's top (y = 8 m): the bedroom, not the living room.
+    let top = g.get_pixel(60, 20).0[0] as usize;
+    let bottom = g.get_pixel(60, 140).0[0] as usize;
+    let y = |id: usize| rooms[id - 1]["centroid"][1].as_f64().expect("y");
+    assert!(y(top) > 5.0 && y(bottom) < 5.0, "top {top} bottom {bottom}");
+    // The picture and the RON block, which parses as a world's space.
+    assert!(d.join("rooms.png").is_file());
+    let ron_text = std::fs::read_to_string(d.join("rooms.ron")).expect("rooms.ron");
+    let spec: stam::world::schema::SpaceSpec = ron::from_str(&ron_text).expect("a Rooms space");
+    assert_eq!(spec.name(), "rooms");
+    std::fs::remove_dir_all(&d).expect("cleanup");
+}
+
+#[test]
+fn map_rooms_reads_a_bare_image_and_rejects_bad_input_with_exit_2() {
+    let d = scratch("bare");
+    // A bare 8-bit PNG: two 3 m × 3 m rooms at 5 cm with a 0.9 m door.
+    let (w, h) = (130u32, 64u32);
+    let img = image::GrayImage::from_fn(w, h, |x, y| {
+        let wall = x < 2 || y < 2 || x >= w - 2 || y >= h - 2 || (x == 64 && !(23..41).contains(&y));
+        image::Luma([if wall { 0 } else { 254 }])
+    });
+    let png = d.join("two.png");
+    img.save(&png).expect("png");
+    let p = png.to_str().expect("path");
+    let out = stam(&["map", "rooms", p, "--resolution", "0.05", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(v["rooms"].as_array().map(Vec::len), Some(2), "{v}");
+    let door = &v["doors"][0];
+    assert!((door["x"].as_f64().expect("x") - 3.225).abs() < 0.15, "{door}");
+    for (args, says) in [
+        (vec!["map", "rooms", p], "needs --resolution"),
+        (vec!["map", "rooms", p, "--resolution", "0"], "--resolution must be a positive"),
+        (vec!["map", "rooms", p, "--resolution=-1"], "--resolution must be a positive"),
+        (vec!["map", "rooms", p, "--resolution", "0.05", "--min-room-area=-2"], "min_room_area"),
+    ] {
+        let out = stam(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    let junk = d.join("junk.png");
+    std::fs::write(&junk, b"not an image").expect("write");
+    let out = stam(&["map", "rooms", junk.to_str().expect("path"), "--resolution", "0.05"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("junk.png") && err.contains("cannot read the map image"), "{err}");
+    let out = stam(&["map", "rooms", &repo("worlds/apartment-map/apartment.yaml"), "--resolution", "0.1"]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = stam(&["map", "rooms", d.join("missing.pgm").to_str().expect("path"), "--resolution", "0.1"]);
+    assert_eq!(out.status.code(), Some(2));
+    std::fs::remove_dir_all(&d).expect("cleanup");
+}
+
+#[test]
+fn the_found_rooms_and_room_graph_carry_the_labels_and_the_task() {
+    let w = stam::world::load(Path::new(&repo("worlds/apartment-map.ron"))).expect("world loads");
+    let rooms = w.spaces.iter().find(|(n, ..)| n == "rooms").expect("rooms").1.space();
+    assert_eq!(rooms.len(), 5);
+    let alice = stam::geom::Point2::new(4.5, 2.6);
+    assert_eq!(rooms.locate(alice).and_then(|a| rooms.label(a)), Some("living"));
+    let graph = w.spaces.iter().find(|(n, ..)| n == "room-graph").expect("graph").1.space();
+    assert_eq!(graph.len(), 5 + 4, "a place per room and per door");
+    let labelled: Vec<_> = (0..graph.len()).filter_map(|a| graph.label(a)).collect();
+    for l in ["living", "kitchen", "bedroom", "bathroom", "hall", "door"] {
+        assert!(labelled.contains(&l), "{l} in {labelled:?}");
+    }
+    // `stam compare` runs the task on all three.
+    let out = stam(&["compare", &repo("worlds/apartment-map.ron"), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    for s in ["\"map\"", "\"rooms\"", "\"room-graph\""] {
+        assert!(text.contains(s), "{s} in {text}");
+    }
+}
+
+/// The benchmark's maps in the order of its harness.
+const MAPS: [&str; 20] = [
+    "lab_ipa",
+    "lab_c_scan",
+    "Freiburg52_scan",
+    "Freiburg79_scan",
+    "lab_b_scan",
+    "lab_intel",
+    "Freiburg101_scan",
+    "lab_d_scan",
+    "lab_f_scan",
+    "lab_a_scan",
+    "NLB",
+    "office_a",
+    "office_b",
+    "office_c",
+    "office_d",
+    "office_e",
+    "office_f",
+    "office_g",
+    "office_h",
+    "office_i",
+];
+
+/// Mean recall and precision over the 20 maps, with or without furniture.
+fn benchmark(variant: &str) -> (f64, f64) {
+    use rayon::prelude::*;
+    let dir = crate::shared_data().join("roomseg");
+    let scores: Vec<score::Score> = MAPS
+        .par_iter()
+        .map(|m| {
+            let img = GreyImage::read(&dir.join(format!("{m}{variant}.png"))).expect("map");
+            let gt = GreyImage::read(&dir.join(format!("{m}_gt_segmentation.png"))).expect("ground truth");
+            let raster =
+                Raster { width: img.width, height: img.height, free: img.mask_bottom_up(|v| v >= 250.0) };
+            let frame = Frame { origin: stam::geom::Point2::new(0.0, 0.0), resolution: 0.05, yaw: 0.0 };
+            let seg = stam::segment::segment(&raster, frame, &Params::default()).expect("segments");
+            let truth = score::regions(&gt.mask_bottom_up(|v| v > 250.0), gt.width, 100);
+            score::score(&seg.labels, &truth, 100)
+        })
+        .collect();
+    let n = scores.len() as f64;
+    (scores.iter().map(|s| s.recall).sum::<f64>() / n, scores.iter().map(|s| s.precision).sum::<f64>() / n)
+}
+
+#[test]
+#[ignore = "reads ../shared/data"]
+fn roomseg_benchmark_without_furniture_reaches_95_95() {
+    let (r, p) = benchmark("");
+    assert!(r >= 0.95 && p >= 0.95, "recall {r:.4}, precision {p:.4}");
+}
+
+#[test]
+#[ignore = "reads ../shared/data"]
+fn roomseg_benchmark_with_furniture_reaches_91_94_5() {
+    let (r, p) = benchmark("_furnitures");
+    assert!(r >= 0.91 && p >= 0.945, "recall {r:.4}, precision {p:.4}");
+}
+
+#[test]
+#[ignore = "reads ../shared/data"]
+fn nav2_maps_segment_into_their_open_halls() {
+    // Each nav2 map is one open space (the warehouse's shelves and the depot's pillars are
+    // furniture to the segmentation); the depot keeps a strip behind its south wall apart.
+    for (name, rooms) in [("tb3_sandbox", 1), ("warehouse", 1), ("depot", 2)] {
+        let yaml = crate::shared_data().join(format!("rosmaps/{name}.yaml"));
+        let m = stam::formats::rosmap::read(&yaml, stam::space::UnknownPolicy::Lethal).expect("map");
+        let seg = stam::segment::segment_grid(&m.grid, &Params::default()).expect("segments");
+        assert_eq!(seg.rooms.len(), rooms, "{name}");
+        let free = m.grid.cells().iter().filter(|&&c| c == stam::space::Occupancy::Free).count();
+        let labelled = seg.labels.iter().filter(|&&l| l > 0).count();
+        assert!(labelled as f64 > 0.95 * free as f64, "{name}: {labelled} of {free} free cells in rooms");
+    }
+}
