@@ -72,6 +72,6 @@ pub fn rooms_block(seg: &Segmentation, name: &str, labels: &[String]) -> Result<
         Rooms { name: String, rooms: Vec<Room>, doors: Vec<Door> },
     }
     let (rooms, doors) = rooms_and_doors(seg, labels);
-    let cfg = ron::ser::PrettyConfig::new().depth_limit(3).struct_names(true);
+    let cfg = ron::ser::PrettyConfig::new().depth_limit(3);
     ron::ser::to_string_pretty(&Block::Rooms { name: name.to_string(), rooms, doors }, cfg)
 }
