@@ -9,8 +9,7 @@
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use stam::formats::rosmap::GreyImage;
-use stam::segment::{Frame, Params, Raster};
+use stam::segment::{Frame, Params};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 
@@ -34,12 +33,12 @@ fn bench(c: &mut Criterion) {
     let dir = shared().join("roomseg");
     let frame = Frame { origin: stam::geom::Point2::new(0.0, 0.0), resolution: 0.05, yaw: 0.0 };
     for name in ["office_g", "office_a_furnitures", "lab_ipa"] {
-        let Ok(img) = GreyImage::read(&dir.join(format!("{name}.png"))) else {
+        let (map, furnished) = name.strip_suffix("_furnitures").map_or((name, false), |m| (m, true));
+        let Ok(bm) = stam::segment::score::BenchmarkMap::read(&dir, map, furnished) else {
             eprintln!("skipping {name}: no {}", dir.display());
             continue;
         };
-        let raster =
-            Raster { width: img.width, height: img.height, free: img.mask_bottom_up(|v| v >= 250.0) };
+        let raster = bm.raster;
         g.bench_function(name, |b| {
             b.iter(|| pool.install(|| stam::segment::segment(black_box(&raster), frame, &Params::default())))
         });

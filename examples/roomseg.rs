@@ -6,33 +6,9 @@
 //! rooms, and the time to segment (one thread: run with `RAYON_NUM_THREADS=1` for the
 //! one-core figure). The ground truth and the rules are those of `stam::segment::score`.
 
-use stam::formats::rosmap::GreyImage;
-use stam::segment::{Frame, Params, Raster, score};
+use stam::segment::{Params, score};
 use std::path::PathBuf;
 use std::time::Instant;
-
-const MAPS: [&str; 20] = [
-    "lab_ipa",
-    "lab_c_scan",
-    "Freiburg52_scan",
-    "Freiburg79_scan",
-    "lab_b_scan",
-    "lab_intel",
-    "Freiburg101_scan",
-    "lab_d_scan",
-    "lab_f_scan",
-    "lab_a_scan",
-    "NLB",
-    "office_a",
-    "office_b",
-    "office_c",
-    "office_d",
-    "office_e",
-    "office_f",
-    "office_g",
-    "office_h",
-    "office_i",
-];
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -70,20 +46,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "rooms",
             "ms"
         );
-        for m in MAPS {
+        for m in score::BENCHMARK_MAPS {
             if only.as_deref().is_some_and(|o| o != m) {
                 continue;
             }
-            let img = GreyImage::read(&dir.join(format!("{m}{variant}.png")))?;
-            let gt = GreyImage::read(&dir.join(format!("{m}_gt_segmentation.png")))?;
-            let raster =
-                Raster { width: img.width, height: img.height, free: img.mask_bottom_up(|v| v >= 250.0) };
-            let frame = Frame { origin: stam::geom::Point2::new(0.0, 0.0), resolution: 0.05, yaw: 0.0 };
+            let map = score::BenchmarkMap::read(&dir, m, !variant.is_empty())?;
+            let raster = &map.raster;
             let t0 = Instant::now();
-            let seg = stam::segment::segment(&raster, frame, &params)?;
+            let seg = stam::segment::segment(raster, map.frame(), &params)?;
             let ms = t0.elapsed().as_secs_f64() * 1e3;
-            let truth = score::regions(&gt.mask_bottom_up(|v| v > 250.0), gt.width, 100);
-            let s = score::score(&seg.labels, &truth, 100);
+            let s = map.score(&seg.labels);
             println!(
                 "{m:<18} {:>7.3} {:>7.3} {:>5} {:>5} {:>8.1}",
                 s.recall, s.precision, s.segments, s.rooms, ms

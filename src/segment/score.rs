@@ -7,6 +7,83 @@
 
 use serde::Serialize;
 use std::collections::HashMap;
+use std::path::Path;
+
+/// The 20 maps of the room-segmentation benchmark (Bormann et al., ICRA 2016), in the order of
+/// its harness (`evaluation_numeric_properties.cpp`).
+pub const BENCHMARK_MAPS: [&str; 20] = [
+    "lab_ipa",
+    "lab_c_scan",
+    "Freiburg52_scan",
+    "Freiburg79_scan",
+    "lab_b_scan",
+    "lab_intel",
+    "Freiburg101_scan",
+    "lab_d_scan",
+    "lab_f_scan",
+    "lab_a_scan",
+    "NLB",
+    "office_a",
+    "office_b",
+    "office_c",
+    "office_d",
+    "office_e",
+    "office_f",
+    "office_g",
+    "office_h",
+    "office_i",
+];
+
+/// Metres per pixel of the benchmark's maps (its harness hard-codes it).
+pub const BENCHMARK_RESOLUTION: f64 = 0.05;
+
+/// One benchmark map read as its harness reads it: free where grey ≥ 250 in `<map>.png` (or
+/// `<map>_furnitures.png`); the ground truth the 8-connected regions of grey > 250 in
+/// `<map>_gt_segmentation.png`, regions of 100 px or less dropped.
+#[derive(Debug, Clone)]
+pub struct BenchmarkMap {
+    /// The free pixels, row 0 at the bottom.
+    pub raster: super::Raster,
+    /// Ground-truth room per pixel (0 for none), row 0 at the bottom.
+    pub truth: Vec<u32>,
+}
+
+impl BenchmarkMap {
+    /// Reads map `name` from the benchmark's folder `dir`.
+    pub fn read(dir: &Path, name: &str, furnished: bool) -> Result<Self, crate::formats::FormatError> {
+        use crate::formats::rosmap::GreyImage;
+        let suffix = if furnished { "_furnitures" } else { "" };
+        let img = GreyImage::read(&dir.join(format!("{name}{suffix}.png")))?;
+        let gt = GreyImage::read(&dir.join(format!("{name}_gt_segmentation.png")))?;
+        if (gt.width, gt.height) != (img.width, img.height) {
+            return Err(crate::formats::FormatError::new(
+                name,
+                format!(
+                    "map {}×{} and ground truth {}×{} differ",
+                    img.width, img.height, gt.width, gt.height
+                ),
+            ));
+        }
+        let raster =
+            super::Raster { width: img.width, height: img.height, free: img.mask_bottom_up(|v| v >= 250.0) };
+        let truth = regions(&gt.mask_bottom_up(|v| v > 250.0), gt.width, 100);
+        Ok(Self { raster, truth })
+    }
+
+    /// The frame the benchmark scores in: origin (0, 0), 0.05 m per pixel.
+    pub fn frame(&self) -> super::Frame {
+        super::Frame {
+            origin: crate::geom::Point2::new(0.0, 0.0),
+            resolution: BENCHMARK_RESOLUTION,
+            yaw: 0.0,
+        }
+    }
+
+    /// Scores labels of this map's pixels by the benchmark's rules.
+    pub fn score(&self, labels: &[u32]) -> Score {
+        score(labels, &self.truth, 100)
+    }
+}
 
 /// Recall and precision of a segmentation, and the sizes of both sides.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

@@ -229,3 +229,43 @@ fn a_segmentation_becomes_rooms_a_room_graph_and_a_world_block() {
     let back: crate::world::schema::SpaceSpec = ron::from_str(&block).unwrap();
     assert_eq!(back.name(), "found");
 }
+
+mod random {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        /// Any raster: labels only on free cells, dense room ids with the counts they claim,
+        /// doors between two existing rooms, outlines and anchors inside the raster.
+        #[test]
+        fn any_raster_gives_a_consistent_segmentation(
+            w in 1usize..60,
+            h in 1usize..60,
+            density in 0.0f64..0.6,
+            seed in any::<u64>(),
+        ) {
+            use rand::{Rng, SeedableRng};
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let free: Vec<bool> = (0..w * h).map(|_| rng.random::<f64>() >= density).collect();
+            let r = Raster { width: w, height: h, free };
+            let p = Params { min_room_area: 0.02, ..Params::default() };
+            let s = segment(&r, frame(), &p).unwrap();
+            for (a, &l) in s.labels.iter().enumerate() {
+                prop_assert!(l == 0 || r.free[a]);
+                prop_assert!(l as usize <= s.rooms.len());
+            }
+            for (k, room) in s.rooms.iter().enumerate() {
+                prop_assert_eq!(room.id as usize, k + 1);
+                prop_assert_eq!(room.cells, s.labels.iter().filter(|&&l| l == room.id).count());
+                prop_assert_eq!(s.room_at(room.anchor), Some(room.id));
+            }
+            for d in &s.doors {
+                prop_assert!(d.rooms.0 < d.rooms.1 && d.rooms.1 as usize <= s.rooms.len());
+                prop_assert_eq!(s.labels[d.cells.0], d.rooms.0);
+                prop_assert_eq!(s.labels[d.cells.1], d.rooms.1);
+            }
+            prop_assert_eq!(segment(&r, frame(), &p).unwrap(), s);
+        }
+    }
+}

@@ -2,8 +2,7 @@
 //! built on it, and (ignored: reads `../shared/data`) the room-segmentation benchmark's
 //! targets and the nav2 maps.
 
-use stam::formats::rosmap::GreyImage;
-use stam::segment::{Frame, Params, Raster, score};
+use stam::segment::{Params, score};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -128,45 +127,16 @@ fn the_found_rooms_and_room_graph_carry_the_labels_and_the_task() {
     }
 }
 
-/// The benchmark's maps in the order of its harness.
-const MAPS: [&str; 20] = [
-    "lab_ipa",
-    "lab_c_scan",
-    "Freiburg52_scan",
-    "Freiburg79_scan",
-    "lab_b_scan",
-    "lab_intel",
-    "Freiburg101_scan",
-    "lab_d_scan",
-    "lab_f_scan",
-    "lab_a_scan",
-    "NLB",
-    "office_a",
-    "office_b",
-    "office_c",
-    "office_d",
-    "office_e",
-    "office_f",
-    "office_g",
-    "office_h",
-    "office_i",
-];
-
 /// Mean recall and precision over the 20 maps, with or without furniture.
 fn benchmark(variant: &str) -> (f64, f64) {
     use rayon::prelude::*;
     let dir = crate::shared_data().join("roomseg");
-    let scores: Vec<score::Score> = MAPS
+    let scores: Vec<score::Score> = score::BENCHMARK_MAPS
         .par_iter()
         .map(|m| {
-            let img = GreyImage::read(&dir.join(format!("{m}{variant}.png"))).expect("map");
-            let gt = GreyImage::read(&dir.join(format!("{m}_gt_segmentation.png"))).expect("ground truth");
-            let raster =
-                Raster { width: img.width, height: img.height, free: img.mask_bottom_up(|v| v >= 250.0) };
-            let frame = Frame { origin: stam::geom::Point2::new(0.0, 0.0), resolution: 0.05, yaw: 0.0 };
-            let seg = stam::segment::segment(&raster, frame, &Params::default()).expect("segments");
-            let truth = score::regions(&gt.mask_bottom_up(|v| v > 250.0), gt.width, 100);
-            score::score(&seg.labels, &truth, 100)
+            let map = score::BenchmarkMap::read(&dir, m, variant == "_furnitures").expect("benchmark map");
+            let seg = stam::segment::segment(&map.raster, map.frame(), &Params::default()).expect("segments");
+            map.score(&seg.labels)
         })
         .collect();
     let n = scores.len() as f64;
