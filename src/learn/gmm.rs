@@ -397,8 +397,9 @@ impl Gmm {
         }
         let starts = if opts.warm_start.is_some() { 1 } else { opts.n_init };
         let mut best: Option<(Gmm, FitReport)> = None;
+        let cols = Columns::new(x, d);
         for start in 0..starts {
-            let fitted = fit_once(x, d, opts, start as u64)?;
+            let fitted = fit_once(x, &cols, opts, start as u64)?;
             if best.as_ref().is_none_or(|b| fitted.1.lower_bound > b.1.lower_bound) {
                 best = Some(fitted);
             }
@@ -449,47 +450,71 @@ pub(crate) fn start_seed(seed: u64, k: usize, start: u64) -> u64 {
     seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ start.wrapping_mul(0xD1B5_4A32_D192_ED03)
 }
 
-/// Responsibilities below this are left out of the M-step's sums: their weight in a
-/// covariance is below 1e-14 of one sample's, far under `reg_covar`.
-const NEGLIGIBLE: f64 = 1e-14;
+/// The samples by columns (`v[a·n + s]` = x_s[a]), so that the EM's loops run over samples in
+/// memory order and the compiler vectorises them.
+pub(crate) struct Columns {
+    d: usize,
+    n: usize,
+    v: Vec<f64>,
+}
 
-/// M-step: weights, means and covariances from responsibilities `resp` (n × k), one component
-/// at a time over a packed lower triangle.
-fn m_step(x: &[f64], d: usize, resp: &[f64], k: usize, reg: f64) -> Result<Gmm, LearnError> {
-    let n = x.len() / d;
+impl Columns {
+    /// `x` (n × d, row-major) by columns.
+    pub(crate) fn new(x: &[f64], d: usize) -> Self {
+        let n = x.len() / d;
+        let mut v = vec![0.0; n * d];
+        for (s, row) in x.chunks_exact(d).enumerate() {
+            for (a, &val) in row.iter().enumerate() {
+                v[a * n + s] = val;
+            }
+        }
+        Self { d, n, v }
+    }
+
+    #[inline]
+    fn col(&self, a: usize) -> &[f64] {
+        &self.v[a * self.n..(a + 1) * self.n]
+    }
+}
+
+/// Samples per block of the EM's loops: a block's columns stay in the L1 cache.
+const BLOCK: usize = 256;
+
+/// M-step: weights, means and covariances from responsibilities `resp` (k × n, one row per
+/// component), as scikit-learn computes them: nk = Σ r + 10 ε, μ = Σ r x / nk,
+/// Σ = Σ r (x − μ)(x − μ)ᵀ / nk + reg · I (a packed lower triangle, by blocks of samples).
+fn m_step(x: &Columns, resp: &[f64], k: usize, reg: f64) -> Result<Gmm, LearnError> {
+    let (d, n) = (x.d, x.n);
     let mut weights = Vec::with_capacity(k);
     let mut means = Vec::with_capacity(k);
     let mut covs = Vec::with_capacity(k);
-    let mut diff = vec![0.0; d];
+    let mut diff = vec![0.0; d * BLOCK];
+    let mut rdiff = vec![0.0; d * BLOCK];
     let mut packed = vec![0.0; d * (d + 1) / 2];
     for c in 0..k {
-        let mut nk = 10.0 * f64::EPSILON;
-        let mut mean = vec![0.0; d];
-        for (xi, r) in x.chunks_exact(d).zip(resp.iter().skip(c).step_by(k)) {
-            if *r < NEGLIGIBLE {
-                continue;
-            }
-            nk += r;
-            for (m, v) in mean.iter_mut().zip(xi) {
-                *m += r * v;
-            }
-        }
-        mean.iter_mut().for_each(|m| *m /= nk);
+        let r = &resp[c * n..(c + 1) * n];
+        let nk = 10.0 * f64::EPSILON + r.iter().sum::<f64>();
+        let mean: Vec<f64> = (0..d).map(|a| dot(r, x.col(a)) / nk).collect();
         packed.fill(0.0);
-        for (xi, &r) in x.chunks_exact(d).zip(resp.iter().skip(c).step_by(k)) {
-            if r < NEGLIGIBLE {
-                continue;
-            }
-            for ((df, v), m) in diff.iter_mut().zip(xi).zip(&mean) {
-                *df = v - m;
+        for s0 in (0..n).step_by(BLOCK) {
+            let len = BLOCK.min(n - s0);
+            let rb = &r[s0..s0 + len];
+            for (a, &m) in mean.iter().enumerate() {
+                let col = &x.col(a)[s0..s0 + len];
+                let (da, ra) =
+                    (&mut diff[a * BLOCK..a * BLOCK + len], &mut rdiff[a * BLOCK..a * BLOCK + len]);
+                for (((dv, rv), &v), &w) in da.iter_mut().zip(ra.iter_mut()).zip(col).zip(rb) {
+                    *dv = v - m;
+                    *rv = w * *dv;
+                }
             }
             let mut t = 0;
             for a in 0..d {
-                let ra = r * diff[a];
-                for (p, db) in packed[t..t + a + 1].iter_mut().zip(&diff[..=a]) {
-                    *p += ra * db;
+                let ra = &rdiff[a * BLOCK..a * BLOCK + len];
+                for b in 0..=a {
+                    packed[t] += dot(ra, &diff[b * BLOCK..b * BLOCK + len]);
+                    t += 1;
                 }
-                t += a + 1;
             }
         }
         let mut cov = vec![0.0; d * d];
@@ -509,35 +534,99 @@ fn m_step(x: &[f64], d: usize, resp: &[f64], k: usize, reg: f64) -> Result<Gmm, 
     }
     let total: f64 = weights.iter().sum();
     weights.iter_mut().for_each(|w| *w /= total);
-    debug_assert_eq!(n, resp.len() / k);
     let mut g = Gmm { d, params: GmmParams { weights, means, covariances: covs }, comps: Vec::new() };
     g.refresh(reg)?;
     Ok(g)
 }
 
-/// E-step: responsibilities into `resp`; returns the mean log-likelihood per sample. One `exp`
-/// per sample and component: the log-sum-exp's terms are the unnormalised responsibilities.
-fn e_step(g: &Gmm, x: &[f64], resp: &mut [f64]) -> f64 {
-    let (d, k) = (g.d, g.k());
-    let mut diff = vec![0.0; d];
-    let mut total = 0.0;
-    for (xi, row) in x.chunks_exact(d).zip(resp.chunks_exact_mut(k)) {
-        g.log_weighted(xi, row, &mut diff);
-        let m = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let mut sum = 0.0;
-        for v in row.iter_mut() {
-            *v = (*v - m).exp();
-            sum += *v;
+/// Σ a·b in four interleaved sums, which the compiler keeps in vector registers.
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
         }
-        let inv = 1.0 / sum;
-        row.iter_mut().for_each(|v| *v *= inv);
-        total += m + sum.ln();
     }
-    total / (x.len() / d) as f64
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
-fn fit_once(x: &[f64], d: usize, opts: &FitOptions, start: u64) -> Result<(Gmm, FitReport), LearnError> {
-    let n = x.len() / d;
+/// E-step: responsibilities into `resp` (k × n); returns the mean log-likelihood per sample.
+/// By blocks of samples: each component's ln π_i + ln N(x; μ_i, Σ_i) over the block (the
+/// triangular solve as column operations), then the log-sum-exp over components, one `exp`
+/// per sample and component (its terms are the unnormalised responsibilities).
+fn e_step(g: &Gmm, x: &Columns, resp: &mut [f64]) -> f64 {
+    let (d, k, n) = (g.d, g.k(), x.n);
+    let mut diff = vec![0.0; d * BLOCK];
+    let (mut z, mut q) = (vec![0.0; BLOCK], vec![0.0; BLOCK]);
+    let mut total = 0.0;
+    for s0 in (0..n).step_by(BLOCK) {
+        let len = BLOCK.min(n - s0);
+        for (c, comp) in g.comps.iter().enumerate() {
+            let mu = &g.params.means[c];
+            for (a, &m) in mu.iter().enumerate() {
+                let col = &x.col(a)[s0..s0 + len];
+                for (t, &v) in diff[a * BLOCK..a * BLOCK + len].iter_mut().zip(col) {
+                    *t = v - m;
+                }
+            }
+            q[..len].fill(0.0);
+            for r in 0..d {
+                let w = &comp.inv_chol[r * d..r * d + r + 1];
+                z[..len].fill(0.0);
+                for (t, &wt) in w.iter().enumerate() {
+                    for (zz, &dv) in z[..len].iter_mut().zip(&diff[t * BLOCK..t * BLOCK + len]) {
+                        *zz += wt * dv;
+                    }
+                }
+                for (qq, &zz) in q[..len].iter_mut().zip(&z[..len]) {
+                    *qq += zz * zz;
+                }
+            }
+            for (o, &qq) in resp[c * n + s0..c * n + s0 + len].iter_mut().zip(&q[..len]) {
+                *o = comp.log_norm - 0.5 * qq;
+            }
+        }
+        // Per sample: m = max over components, then exp(v − m), their sum, and normalising.
+        let (m, sum) = (&mut z, &mut q);
+        m[..len].fill(f64::NEG_INFINITY);
+        for c in 0..k {
+            for (mm, &v) in m[..len].iter_mut().zip(&resp[c * n + s0..c * n + s0 + len]) {
+                *mm = mm.max(v);
+            }
+        }
+        sum[..len].fill(0.0);
+        for c in 0..k {
+            let row = &mut resp[c * n + s0..c * n + s0 + len];
+            for ((v, &mm), ss) in row.iter_mut().zip(&m[..len]).zip(sum[..len].iter_mut()) {
+                *v = (*v - mm).exp();
+                *ss += *v;
+            }
+        }
+        for (&mm, &ss) in m[..len].iter().zip(&sum[..len]) {
+            total += mm + ss.ln();
+        }
+        for ss in sum[..len].iter_mut() {
+            *ss = 1.0 / *ss;
+        }
+        for c in 0..k {
+            for (v, &inv) in resp[c * n + s0..c * n + s0 + len].iter_mut().zip(&sum[..len]) {
+                *v *= inv;
+            }
+        }
+    }
+    total / n as f64
+}
+
+fn fit_once(
+    x: &[f64],
+    cols: &Columns,
+    opts: &FitOptions,
+    start: u64,
+) -> Result<(Gmm, FitReport), LearnError> {
+    let (d, n) = (cols.d, cols.n);
     let k = opts.k;
     let mut resp = vec![0.0; n * k];
     let mut g = match &opts.warm_start {
@@ -554,9 +643,9 @@ fn fit_once(x: &[f64], d: usize, opts: &FitOptions, start: u64) -> Result<(Gmm, 
             let lloyd = if opts.init == Init::KMeans { 300 } else { 0 };
             let labels = kmeans_labels(x, d, k, &mut rng, lloyd, 1e-4);
             for (i, &l) in labels.iter().enumerate() {
-                resp[i * k + l] = 1.0;
+                resp[l * n + i] = 1.0;
             }
-            m_step(x, d, &resp, k, opts.reg_covar)?
+            m_step(cols, &resp, k, opts.reg_covar)?
         }
     };
     let mut lower = f64::NEG_INFINITY;
@@ -564,8 +653,8 @@ fn fit_once(x: &[f64], d: usize, opts: &FitOptions, start: u64) -> Result<(Gmm, 
     let mut iterations = 0;
     for it in 1..=opts.max_iter {
         let prev = lower;
-        lower = e_step(&g, x, &mut resp);
-        g = m_step(x, d, &resp, k, opts.reg_covar)?;
+        lower = e_step(&g, cols, &mut resp);
+        g = m_step(cols, &resp, k, opts.reg_covar)?;
         iterations = it;
         if (lower - prev).abs() < opts.tol {
             converged = true;
@@ -674,14 +763,20 @@ mod tests {
             let mut resp = vec![0.0; n * k];
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
             let labels = kmeans_labels(&x, 2, k, &mut rng, 300, 1e-4);
-            for (i, &l) in labels.iter().enumerate() { resp[i * k + l] = 1.0; }
-            let mut g = m_step(&x, 2, &resp, k, 1e-6).unwrap();
+            for (i, &l) in labels.iter().enumerate() { resp[l * n + i] = 1.0; }
+            let cols = Columns::new(&x, 2);
+            let mut g = m_step(&cols, &resp, k, 1e-6).unwrap();
             let mut prev = f64::NEG_INFINITY;
             for _ in 0..15 {
-                let l = e_step(&g, &x, &mut resp);
+                let l = e_step(&g, &cols, &mut resp);
                 prop_assert!(l >= prev - 1e-9, "{} < {}", l, prev);
                 prev = l;
-                g = m_step(&x, 2, &resp, k, 1e-6).unwrap();
+                // Every sample's responsibilities sum to one.
+                for s in 0..n {
+                    let t: f64 = (0..k).map(|c| resp[c * n + s]).sum();
+                    prop_assert!((t - 1.0).abs() < 1e-12);
+                }
+                g = m_step(&cols, &resp, k, 1e-6).unwrap();
             }
         }
 
