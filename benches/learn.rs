@@ -4,6 +4,11 @@
 //! `$STAM_SHARED_REFERENCE`); skips without it. The scikit-learn and numpy figures come from
 //! `benches/scripts/sklearn_baseline.py`, run by hand in the same session.
 //!
+//! `fit-following-…` fits the same way a following data set of the same shape: the six raw
+//! columns of 10 000 steps simulated by `stam simulate worlds/apartment.ron --steps 10000
+//! --seed 1` (made here by the library, the same rows; the script reads the CSV that command
+//! writes). It needs no shared data.
+//!
 //! Run: `cargo bench --bench learn`
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
@@ -35,7 +40,39 @@ fn conditional() -> Option<Gmm> {
     Gmm::new(weights, means, covs).ok()
 }
 
+/// The six raw columns (target x, y, heading, follower x, y, heading) of 10 000 simulated
+/// following steps in the bundled apartment, as `stam simulate … --steps 10000 --seed 1`.
+fn following() -> Option<Vec<f64>> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/apartment.ron");
+    let w = stam::world::load(&path).ok()?;
+    let (fw, radius) = stam::experiment::FollowingWorld::from_world(&w).ok()?;
+    let cfg = stam::sim::SimConfig { steps: 10_000, seed: 1, radius, ..Default::default() };
+    let rows = stam::sim::simulate(&fw.grid, fw.target, fw.follower, &cfg).ok()?;
+    Some(
+        rows.iter()
+            .flat_map(|r| {
+                [r.target.x, r.target.y, r.target.heading, r.follower.x, r.follower.y, r.follower.heading]
+            })
+            .collect(),
+    )
+}
+
 fn bench(c: &mut Criterion) {
+    if let Some(f) = following() {
+        let mut g = c.benchmark_group("learn");
+        g.sample_size(10);
+        let sel = select_by_bic(&f, 6, 8, &FitOptions::new(1)).expect("fit");
+        eprintln!(
+            "following set: {} × 6, chosen k = {}, mean log-likelihood {:.4} per sample",
+            f.len() / 6,
+            sel.chosen_k,
+            sel.model.score(&f).expect("score")
+        );
+        g.bench_function("fit-following-k1..8-n_init5-tol1e-3", |b| {
+            b.iter(|| black_box(select_by_bic(&f, 6, 8, &FitOptions::new(1)).expect("fit").chosen_k))
+        });
+        g.finish();
+    }
     let Ok(table) = read_csv(&reference().join("mix6d_n10000.csv")) else {
         eprintln!("skipping: no reference data at {}", reference().display());
         return;

@@ -4,7 +4,11 @@ as `cargo bench --bench learn`, for docs/benchmarks.md. Run by hand; the crate n
 Python.
 
     pip install scikit-learn numpy
-    python3 benches/scripts/sklearn_baseline.py [../shared/reference]
+    python3 benches/scripts/sklearn_baseline.py [../shared/reference] [following.csv]
+
+The optional second argument is a following data set of the same shape, made by
+`stam simulate worlds/apartment.ron --steps 10000 --seed 1 --out following.csv` (its six raw
+columns are fitted, as `cargo bench --bench learn` fits `fit-following-…`).
 """
 import json
 import statistics
@@ -42,6 +46,23 @@ print(f"sklearn fit k=1..8 n_init=5 tol=1e-3: median {t * 1e3:.0f} ms, best k {i
 g4 = GaussianMixture(4, covariance_type="full", n_init=5, random_state=0).fit(X)
 t, _ = timed(lambda: g4.score_samples(X), 20)
 print(f"sklearn score_samples k=4 n=10000: median {t * 1e3:.2f} ms")
+
+if len(sys.argv) > 2:
+    F = np.loadtxt(sys.argv[2], delimiter=",", skiprows=1)[:, 1:7]
+
+    def fit_following():
+        best = None
+        for k in range(1, 9):
+            g = GaussianMixture(k, covariance_type="full", init_params="kmeans", reg_covar=1e-6, tol=1e-3,
+                                max_iter=100, n_init=5, random_state=0).fit(F)
+            b = g.bic(F)
+            if best is None or b < best[0]:
+                best = (b, k, g.score(F))
+        return best
+
+    t, (bic, k, ll) = timed(fit_following, 3)
+    print(f"sklearn following {F.shape[0]}x{F.shape[1]} fit k=1..8 n_init=5 tol=1e-3: median {t * 1e3:.0f} ms, "
+          f"best k {k}, BIC {bic:.1f}, mean log-likelihood {ll:.4f}")
 
 grid = json.loads((ref / "gmr_grid_k8.json").read_text())
 c = grid["conditional"]
