@@ -100,11 +100,25 @@ pub enum Method {
     LearnedTarget,
     /// The paper's mixture over [x_T, y_T, α_T, x_F, y_F, α_F], queried by GMR.
     LearnedAbsolute,
+    /// No map, no situation: one pose in the target's frame, at the training samples' median
+    /// distance and circular-mean bearing (a ±5 cm band × a ±0.05 rad sector with 1 m and
+    /// 1.5 rad soft edges, chosen through the same gain map and selection as the others). The simplest answer a
+    /// learned signature has to beat.
+    Constant,
+    /// The same constant taken from the test samples themselves: the floor of any answer that
+    /// ignores the situation (it knows the test set).
+    OracleConstant,
 }
 
 impl Method {
     /// All methods, in report order.
-    pub const ALL: [Method; 3] = [Method::Designed, Method::LearnedTarget, Method::LearnedAbsolute];
+    pub const ALL: [Method; 5] = [
+        Method::Constant,
+        Method::OracleConstant,
+        Method::Designed,
+        Method::LearnedTarget,
+        Method::LearnedAbsolute,
+    ];
 
     /// A short label for tables and figures.
     pub fn label(self) -> &'static str {
@@ -112,13 +126,15 @@ impl Method {
             Method::Designed => "designed (band × behind)",
             Method::LearnedTarget => "learned, target frame",
             Method::LearnedAbsolute => "learned, absolute (paper)",
+            Method::Constant => "constant (training median)",
+            Method::OracleConstant => "oracle constant (test set's)",
         }
     }
 
     /// The learning frame, `None` for the designed signature.
     pub fn frame(self) -> Option<Frame> {
         match self {
-            Method::Designed => None,
+            Method::Designed | Method::Constant | Method::OracleConstant => None,
             Method::LearnedTarget => Some(Frame::Target),
             Method::LearnedAbsolute => Some(Frame::Absolute),
         }
@@ -402,7 +418,22 @@ type Made = (Vec<Layer>, Option<Learned>, Option<usize>);
 
 /// The STA layers `method` makes from `train` (composed by φ = product), with the learned
 /// signature and the number of components BIC chose.
-fn make_layer(method: Method, setup: &FollowingSetup, train: &[&DemoRow], seed: u64) -> Result<Made, Error> {
+fn make_layer(
+    method: Method,
+    setup: &FollowingSetup,
+    train: &[&DemoRow],
+    test: &[&DemoRow],
+    seed: u64,
+) -> Result<Made, Error> {
+    if let Method::Constant | Method::OracleConstant = method {
+        let rows = if method == Method::Constant { train } else { test };
+        let (d, b) = constant_pose(rows);
+        // Soft edges wide enough that a pose near the constant one is admissible when walls
+        // take the constant pose itself: top score still prefers the nearest to it.
+        let band = DistanceBand::new((d - 0.05).max(0.0), d + 0.05, 1.0)?;
+        let sector = BearingSector::new(b, 0.05, 1.5)?;
+        return Ok((vec![Layer::new("distance", band), Layer::new("bearing", sector)], None, None));
+    }
     let Some(frame) = method.frame() else {
         let band = DistanceBand::new(setup.sim.d_min, setup.sim.d_max, 0.6)?;
         let behind = BearingSector { use_motion: false, ..BearingSector::behind(0.6, 1.2)? };
@@ -453,7 +484,7 @@ fn job(
     let train_rows = &rows[..train];
     let test_rows = if setup.held_out { &held_out[..] } else { &rows[train..train + test] };
     let fit_seed = sub_seed(setup.seed, &[2, n as u64, run as u64, method as u64]);
-    let (layers, model, components) = make_layer(method, setup, train_rows, fit_seed)?;
+    let (layers, model, components) = make_layer(method, setup, train_rows, test_rows, fit_seed)?;
     let mut config = Config::new(layers);
     config.phi = Phi::Product;
     config.lambda = setup.lambda;
@@ -487,6 +518,23 @@ fn job(
     Ok(out)
 }
 
+/// The follower's median distance from the target and its circular-mean bearing around it (in
+/// the target's frame) over `rows`.
+fn constant_pose(rows: &[&DemoRow]) -> (f64, f64) {
+    let mut d: Vec<f64> = rows.iter().map(|r| r.follower.position().dist(r.target.position())).collect();
+    d.sort_by(f64::total_cmp);
+    let median = match d.len() {
+        0 => 0.0,
+        n if n % 2 == 1 => d[n / 2],
+        n => 0.5 * (d[n / 2 - 1] + d[n / 2]),
+    };
+    let (s, c) = rows.iter().fold((0.0, 0.0), |(s, c), r| {
+        let b = bearing(r.target, r.follower.position());
+        (s + b.sin(), c + b.cos())
+    });
+    (median, s.atan2(c))
+}
+
 /// The bearing of `p` seen from `target`, relative to the target's heading.
 fn bearing(target: Pose2, p: Point2) -> f64 {
     let l = target.to_local(p);
@@ -518,6 +566,18 @@ mod tests {
     }
 
     #[test]
+    fn the_constant_pose_is_the_median_distance_and_the_circular_mean_bearing() {
+        let target = Pose2::new(0.0, 0.0, 0.0);
+        let row = |x: f64, y: f64| DemoRow { t: 0.0, target, follower: Pose2::new(x, y, 0.0) };
+        // Behind the target at 1, 2 and 4 m, bearings just either side of ±π.
+        let rows = [row(-1.0, 0.1), row(-2.0, -0.2), row(-4.0, 0.05)];
+        let refs: Vec<&DemoRow> = rows.iter().collect();
+        let (d, b) = constant_pose(&refs);
+        assert!((d - (4.0f64 + 0.04).sqrt()).abs() < 1e-12, "median {d}");
+        assert!(b.abs() > 3.0, "the mean of bearings near ±π is near π, not 0: {b}");
+    }
+
+    #[test]
     fn learned_following_beats_chance_and_repeats_exactly() {
         let w = world();
         let setup = small(3);
@@ -525,7 +585,7 @@ mod tests {
         let r = run_following(&w, &setup, &demos, &|_, _| {}).unwrap();
         assert_eq!(r.by_demos.len(), 2);
         for b in &r.by_demos {
-            assert_eq!(b.methods.len(), 3);
+            assert_eq!(b.methods.len(), Method::ALL.len());
             assert_eq!(b.test_samples, 40);
             for m in &b.methods {
                 // A pose at a uniformly random bearing around the target would be off by π/2
@@ -535,8 +595,11 @@ mod tests {
                 assert!(m.distance_error_mean < 1.0, "{m:?}");
                 assert!(m.no_goal <= 8, "{m:?}");
             }
-            let learned = &b.methods[1];
+            let learned = b.methods.iter().find(|m| m.method == Method::LearnedTarget).unwrap();
             assert!(learned.components_mean.is_some_and(|k| (1.0..=4.0).contains(&k)));
+            // The constants learn no mixture.
+            let constant = b.methods.iter().find(|m| m.method == Method::Constant).unwrap();
+            assert!(constant.components_mean.is_none());
         }
         assert_eq!(r.target_frame_models.len(), 2);
         // Blocks of 5 s split differently, and repeat too.
@@ -552,7 +615,8 @@ mod tests {
         assert!(h.by_demos.iter().all(|b| b.test_samples == 40));
         for b in &h.by_demos {
             // On an expert the model has not seen, the learned distance beats the designed band's.
-            let (designed, learned) = (&b.methods[0], &b.methods[1]);
+            let by = |m: Method| b.methods.iter().find(|r| r.method == m).unwrap();
+            let (designed, learned) = (by(Method::Designed), by(Method::LearnedTarget));
             assert!(learned.distance_error_mean < 1.0, "{learned:?}");
             assert!(learned.distance_error_mean < designed.distance_error_mean, "{learned:?} {designed:?}");
         }

@@ -65,7 +65,10 @@ fn the_small_experiment_writes_its_table_figures_and_data() {
         assert!(b["orientation_error_mean"].as_f64().is_some_and(|o| o < std::f64::consts::FRAC_PI_2));
         let methods: Vec<&str> =
             b["methods"].as_array().expect("methods").iter().filter_map(|m| m["method"].as_str()).collect();
-        assert_eq!(methods, ["designed", "learned_target", "learned_absolute"]);
+        assert_eq!(
+            methods,
+            ["constant", "oracle_constant", "designed", "learned_target", "learned_absolute"]
+        );
     }
     for f in ["fig3-density.png", "fig4-errors.png", "results.json", "demo-1.csv", "demo-2.csv"] {
         let bytes = std::fs::read(dir.join(f)).unwrap_or_default();
