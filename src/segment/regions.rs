@@ -15,23 +15,11 @@ pub fn finish(raster: &Raster, basins: Basins, frame: Frame, params: &Params) ->
     let b = &basins.basin;
     // Floor cells per basin, and the length of the border between each pair of basins.
     let mut area = vec![0u64; n];
-    let mut pairs: Vec<(u32, u32)> = Vec::new();
-    for j in 0..h {
-        let row = &b[j * w..(j + 1) * w];
-        for (i, &x) in row.iter().enumerate() {
-            if x == u32::MAX {
-                continue;
-            }
-            area[x as usize] += 1;
-            let right = if i + 1 < w { row[i + 1] } else { u32::MAX };
-            let up = if j + 1 < h { b[(j + 1) * w + i] } else { u32::MAX };
-            for y in [right, up] {
-                if y != u32::MAX && y != x {
-                    pairs.push((x.min(y), x.max(y)));
-                }
-            }
-        }
+    for &x in b.iter().filter(|&&x| x != u32::MAX) {
+        area[x as usize] += 1;
     }
+    let mut pairs: Vec<(u32, u32)> = Vec::new();
+    super::runs::for_each_border(b, w, u32::MAX, |p, q| pairs.push((b[p].min(b[q]), b[p].max(b[q]))));
     pairs.sort_unstable();
     let mut border: Vec<HashMap<u32, u32>> = vec![HashMap::new(); n];
     for run in pairs.chunk_by(|p, q| p == q) {
@@ -43,14 +31,7 @@ pub fn finish(raster: &Raster, basins: Basins, frame: Frame, params: &Params) ->
     // smallest first; a small basin with no neighbour is no room.
     let min_cells = (params.min_room_area / (res * res)).ceil() as u64;
     let mut parent: Vec<u32> = (0..n as u32).collect();
-    let find = |parent: &mut Vec<u32>, mut x: u32| {
-        while parent[x as usize] != x {
-            let p = parent[x as usize];
-            parent[x as usize] = parent[p as usize];
-            x = p;
-        }
-        x
-    };
+    let find = super::runs::find;
     let mut dropped = vec![false; n];
     let mut heap: BinaryHeap<Reverse<(u64, u32)>> = (0..n as u32)
         .filter(|&x| area[x as usize] < min_cells)
@@ -258,23 +239,11 @@ fn simplify_ring(p: &[(f64, f64)], tol: f64) -> Vec<(f64, f64)> {
 /// rooms into 8-connected runs (the cells on the lower id's side).
 fn find_doors(labels: &[u32], w: usize, h: usize, frame: Frame, params: &Params) -> Vec<FoundDoor> {
     let mut sides: BTreeMap<(u32, u32), Vec<usize>> = BTreeMap::new();
-    for j in 0..h {
-        for i in 0..w {
-            let a = j * w + i;
-            let x = labels[a];
-            if x == 0 {
-                continue;
-            }
-            for q in [(i + 1 < w).then(|| a + 1), (j + 1 < h).then(|| a + w)].into_iter().flatten() {
-                let y = labels[q];
-                if y != 0 && y != x {
-                    let (lo, hi) = if x < y { (x, y) } else { (y, x) };
-                    let cell = if x == lo { a } else { q };
-                    sides.entry((lo, hi)).or_default().push(cell);
-                }
-            }
-        }
-    }
+    super::runs::for_each_border(labels, w, 0, |a, q| {
+        let (x, y) = (labels[a], labels[q]);
+        let (lo, hi, cell) = if x < y { (x, y, a) } else { (y, x, q) };
+        sides.entry((lo, hi)).or_default().push(cell);
+    });
     let res = frame.resolution;
     let mut doors = Vec::new();
     for ((lo, hi), mut cells) in sides {

@@ -31,6 +31,38 @@ pub struct Pieces {
     pub pieces: Vec<Piece>,
 }
 
+/// The root of `x` in the union-find forest `parent` (each entry its parent, a root its own),
+/// halving the path on the way: shared by the labelling below, the watershed's basins and the
+/// merging of small rooms.
+pub(crate) fn find(parent: &mut [u32], mut x: u32) -> u32 {
+    while parent[x as usize] != x {
+        parent[x as usize] = parent[parent[x as usize] as usize];
+        x = parent[x as usize];
+    }
+    x
+}
+
+/// Calls `f(a, b)` for every pair of 4-neighbour cells (a to the left of or below b) of a
+/// `w`-wide raster whose values differ, neither being `none`.
+pub(crate) fn for_each_border(values: &[u32], w: usize, none: u32, mut f: impl FnMut(usize, usize)) {
+    let h = values.len().checked_div(w).unwrap_or(0);
+    for j in 0..h {
+        for i in 0..w {
+            let a = j * w + i;
+            let x = values[a];
+            if x == none {
+                continue;
+            }
+            if i + 1 < w && values[a + 1] != x && values[a + 1] != none {
+                f(a, a + 1);
+            }
+            if j + 1 < h && values[a + w] != x && values[a + w] != none {
+                f(a, a + w);
+            }
+        }
+    }
+}
+
 /// The 8-connected pieces of equal non-zero `class(cell)` of a `w` × `h` raster (row-major).
 /// Two passes over runs: each run joins the runs of the row below that touch it (diagonally
 /// included) and have its class, through a union-find over runs. O(cells).
@@ -38,13 +70,6 @@ pub fn pieces(w: usize, h: usize, class: impl Fn(usize) -> u32) -> Pieces {
     let mut runs: Vec<Vec<(u32, u32, u32)>> = Vec::with_capacity(h);
     let mut parent: Vec<u32> = Vec::new();
     let mut run_class: Vec<u32> = Vec::new();
-    fn find(p: &mut [u32], mut x: u32) -> u32 {
-        while p[x as usize] != x {
-            p[x as usize] = p[p[x as usize] as usize];
-            x = p[x as usize];
-        }
-        x
-    }
     for j in 0..h {
         let mut here = Vec::new();
         let mut i = 0;

@@ -36,13 +36,8 @@ struct Forest {
 }
 
 impl Forest {
-    fn find(&mut self, mut a: u32) -> u32 {
-        while self.parent[a as usize] != a {
-            let p = self.parent[a as usize];
-            self.parent[a as usize] = self.parent[p as usize];
-            a = p;
-        }
-        a
+    fn find(&mut self, a: u32) -> u32 {
+        super::runs::find(&mut self.parent, a)
     }
 }
 
