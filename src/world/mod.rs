@@ -160,6 +160,10 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
     let mut edge_models = Vec::new();
     // The edge models of the space being built, if it has any.
     let mut models_here = None;
+    // Segmentations already made, by grid and parameters: `RoomsFromGrid` and `RoomGraph` on
+    // the same grid segment it once.
+    let mut found: Vec<(String, crate::segment::Params, std::sync::Arc<crate::segment::Segmentation>)> =
+        Vec::new();
     for spec in &w.spaces {
         let name = spec.name().to_string();
         if spaces.iter().any(|(n, ..)| *n == name) {
@@ -173,15 +177,25 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
             })
         };
         // The rooms found in a grid, and their labels given by pointing.
-        let segment_for = |g: &GridSpace, labels: &[schema::PointLabel], params: crate::segment::Params| {
-            let seg = crate::segment::segment_grid(g, &params).map_err(|e| here(e.to_string()))?;
-            if seg.rooms.is_empty() {
-                return Err(here("no room found in the grid (is it all walls or unknown?)".into()));
-            }
-            let points: Vec<_> = labels.iter().map(|l| (l.at, l.label.clone())).collect();
-            let names = crate::segment::export::labels_at(&seg, &points).map_err(&here)?;
-            Ok((seg, names))
-        };
+        let mut segment_for =
+            |grid: &str, g: &GridSpace, labels: &[schema::PointLabel], params: crate::segment::Params| {
+                let seg = match found.iter().find(|(n, p, _)| n == grid && *p == params) {
+                    Some((.., s)) => s.clone(),
+                    None => {
+                        let s = std::sync::Arc::new(
+                            crate::segment::segment_grid(g, &params).map_err(|e| here(e.to_string()))?,
+                        );
+                        found.push((grid.to_string(), params, s.clone()));
+                        s
+                    }
+                };
+                if seg.rooms.is_empty() {
+                    return Err(here("no room found in the grid (is it all walls or unknown?)".into()));
+                }
+                let points: Vec<_> = labels.iter().map(|l| (l.at, l.label.clone())).collect();
+                let names = crate::segment::export::labels_at(&seg, &points).map_err(&here)?;
+                Ok((seg, names))
+            };
         let built = match spec {
             SpaceSpec::Grid { resolution, origin, rows, free, unknown, labels, .. } => {
                 let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
@@ -260,7 +274,7 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
             SpaceSpec::RoomsFromGrid { grid, rooms, min_door_width, labels, segmentation, .. } => {
                 let g = grid_named(grid).ok_or_else(|| here(format!("no grid named '{grid}' before it")))?;
                 if rooms.is_empty() {
-                    let (seg, names) = segment_for(&g, labels, segmentation.params(*min_door_width))?;
+                    let (seg, names) = segment_for(grid, &g, labels, segmentation.params(*min_door_width))?;
                     Built::Rooms(
                         crate::segment::export::room_space(&seg, &names).map_err(|e| here(e.to_string()))?,
                     )
@@ -277,7 +291,7 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
             }
             SpaceSpec::RoomGraph { grid, min_door_width, labels, segmentation, .. } => {
                 let g = grid_named(grid).ok_or_else(|| here(format!("no grid named '{grid}' before it")))?;
-                let (seg, names) = segment_for(&g, labels, segmentation.params(*min_door_width))?;
+                let (seg, names) = segment_for(grid, &g, labels, segmentation.params(*min_door_width))?;
                 Built::Topo(
                     crate::segment::graph::room_graph(&seg, &names, Some(g))
                         .map_err(|e| here(e.to_string()))?,
