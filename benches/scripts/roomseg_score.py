@@ -49,9 +49,15 @@ def main():
         lab = np.where(np.isin(lab, np.arange(1, n + 1)[sizes > 100]), lab, 0)
         pred = np.asarray(Image.open(out / f"{m}{'_furnitures' if furn else ''}_labels.png")).astype(np.int64)
         rec, prec = score(pred, lab)
+        ceiling = ""
+        if furn:
+            # The best recall a labelling of the free cells can reach: each room's free fraction.
+            free = grey(data / f"{m}_furnitures.png") >= 250
+            fr = [((lab == k) & free).sum() / (lab == k).sum() for k in np.unique(lab[lab > 0])]
+            ceiling = f"  recall ceiling {np.mean(fr):.4f}"
         d = max(abs(rec - r["recall"]), abs(prec - r["precision"]))
         worst = max(worst, d)
-        print(f"{m:18} {'furn' if furn else '    '} python {rec:.4f} {prec:.4f}  rust {r['recall']:.4f} {r['precision']:.4f}")
+        print(f"{m:18} {'furn' if furn else '    '} python {rec:.4f} {prec:.4f}  rust {r['recall']:.4f} {r['precision']:.4f}{ceiling}")
     print(f"largest difference {worst:.2e}")
 
 
