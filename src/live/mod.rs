@@ -22,7 +22,7 @@ pub use drive::{Drive, RobotMode};
 use crate::error::Error;
 use crate::geom::Pose2;
 use crate::pipeline::{Config, Maps, UpdateStats, choose};
-use crate::plan::{AStar, Path, PlanRequest};
+use crate::plan::{AStar, Lifelong, Path, PlanRequest};
 use crate::select::{Goal, NoGoal, Selector};
 use crate::space::{AreaId, Space};
 use crate::state::{Task, WorldState};
@@ -104,6 +104,8 @@ pub struct Live<'a> {
     maps: Maps,
     selector: Selector,
     planner: AStar,
+    /// On grids: the search kept from the last replan (LPA*).
+    lifelong: Lifelong,
     task: Option<Task>,
     goal: Option<Goal>,
     path: Option<Path>,
@@ -134,6 +136,7 @@ impl<'a> Live<'a> {
             maps: Maps::new(),
             selector: Selector::new(),
             planner: AStar::new(),
+            lifelong: Lifelong::new(),
             task: None,
             goal: None,
             path: None,
@@ -175,6 +178,7 @@ impl<'a> Live<'a> {
             self.task = Some(task.clone());
         }
         let stats = self.maps.update(&self.config, self.space, self.cost, state, &task, self.params.full)?;
+        self.lifelong.note_changes(self.maps.changed());
         times.maps = ms(t0);
         let t1 = Instant::now();
         let fresh = choose(&mut self.selector, &self.config, &self.maps, self.space, state, &task, robot);
@@ -209,7 +213,11 @@ impl<'a> Live<'a> {
                         gain_weight: self.config.gain_weight,
                         gain_bound: self.maps.gain_bound(&self.config),
                     };
-                    self.path = self.planner.plan_in(self.space, &req)?;
+                    self.path = match self.space.as_grid() {
+                        // Moves go both ways on a grid: the kept search serves (LPA*).
+                        Some(grid) => self.lifelong.plan(grid, &req)?,
+                        None => self.planner.plan_in(self.space, &req)?,
+                    };
                     replanned = true;
                 }
             }

@@ -52,8 +52,8 @@ fn same_bits(a: &[f32], b: &[f32]) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(12))]
-    /// Over random tracks, the incremental loop and one that recomputes everything at every
+    #![proptest_config(ProptestConfig::with_cases(16))]
+    /// Over random tracks, with a robot that drives or waits, the incremental loop and one that recomputes everything at every
     /// tick give the same maps bit for bit, the same β and the same path.
     #[test]
     fn incremental_ticks_equal_full_recomputes(
@@ -61,6 +61,7 @@ proptest! {
         bob in proptest::collection::vec((1.5f64..10.5, 1.5f64..6.5), 2..4),
         robot in (1.0f64..11.0, 1.0f64..7.0),
         product in proptest::bool::ANY,
+        fixed in proptest::bool::ANY,
     ) {
         let g = room();
         let cost = costmap(&g, &Inflation::new(0.15, 0.5, 8.0).unwrap());
@@ -93,7 +94,8 @@ proptest! {
             if a.stats.recomposed < g.len() {
                 partial += 1;
             }
-            if let (Some(p), Ok(goal)) = (&a.path, &a.goal) {
+            // A robot that waits keeps its start, and the loop its search (LPA*).
+            if let (Some(p), Ok(goal), false) = (&a.path, &a.goal, fixed) {
                 pose = drive.advance(&g, p, pose, goal.pose.heading, 0.4);
             }
         }

@@ -82,6 +82,8 @@ pub struct Maps {
     in_roi: Vec<bool>,
     has_roi: bool,
     dirty: Vec<AreaId>,
+    /// The last update recomputed every area (`dirty` is then empty).
+    all: bool,
     /// Per area, the update that last recomposed it (to recompose each area once).
     seen: Vec<u32>,
     generation: u32,
@@ -118,6 +120,11 @@ impl Maps {
     /// A_E^i of layer `i` (NaN where it was not evaluated: outside the region of interest).
     pub fn layer(&self, i: usize) -> Option<&AreaMap> {
         self.layers.get(i).map(|l| &l.map)
+    }
+    /// The areas whose A_E, gain or crop the last update may have changed, each once; `None`
+    /// when it recomputed every area.
+    pub fn changed(&self) -> Option<&[AreaId]> {
+        (!self.all).then_some(&self.dirty[..])
     }
     /// What the last update did.
     pub fn stats(&self) -> UpdateStats {
@@ -350,6 +357,7 @@ impl Maps {
         }
         stats.recomposed = if everything { n } else { dirty.len() };
         self.dirty = dirty;
+        self.all = everything;
         self.stats = stats;
         Ok(stats)
     }

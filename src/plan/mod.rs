@@ -23,6 +23,10 @@
 
 use crate::space::{AreaId, Space, Step};
 
+mod lifelong;
+
+pub use lifelong::Lifelong;
+
 /// What to plan.
 #[derive(Debug, Clone, Copy)]
 pub struct PlanRequest<'a> {
@@ -254,32 +258,9 @@ impl AStar {
         if req.blocked.is_some_and(|b| b[req.goal]) {
             return Ok(None);
         }
-        let w = req.gain_weight;
         let (goal, open) = (req.goal, self.open_gen());
-        let step_cost = |length: f64, edge: f32, to: AreaId| {
-            let mut c = length * (1.0 + edge as f64);
-            if let Some(gain) = req.gain {
-                c += length * w * (1.0 - gain[to] as f64);
-            }
-            c
-        };
-        // The space's heuristic, plus what a gain bound guarantees beyond its disc.
-        let bound = req.gain_bound.filter(|_| req.gain.is_some()).and_then(|b| {
-            let res = space.as_grid()?.resolution();
-            let k = w * (1.0 - (b.max_gain as f64).clamp(0.0, 1.0));
-            (k > 0.0).then_some((b.centre, b.radius + 2.0 * std::f64::consts::SQRT_2 * res, k))
-        });
-        let heuristic = |a: AreaId| {
-            let base = space.heuristic(a, goal);
-            match bound {
-                Some((c, r, k)) => {
-                    let p = space.centre(a);
-                    let d = ((p.x - c.x) * (p.x - c.x) + (p.y - c.y) * (p.y - c.y)).sqrt();
-                    base + k * (d - r).max(0.0)
-                }
-                None => base,
-            }
-        };
+        let step_cost = |length: f64, edge: f32, to: AreaId| step_cost(req, length, edge, to);
+        let heuristic = heuristic(space, req);
         self.nodes[req.start] = Node { g: 0.0, parent: NONE, stamp: open };
         self.heap.push(heuristic(req.start), req.start as u32);
         let mut steps = std::mem::take(&mut self.steps);
@@ -490,6 +471,42 @@ fn relax(nodes: &mut [Node], open: u32, blocked: Option<&[bool]>, from: AreaId, 
     }
     *nd = Node { g, parent: from as u32, stamp: open };
     true
+}
+
+/// The cost of a step of `length` (with the space's `edge` cost) that enters `to`:
+/// length · (1 + edge + w·(1 − gain(to))).
+#[inline]
+pub(crate) fn step_cost(req: &PlanRequest, length: f64, edge: f32, to: AreaId) -> f64 {
+    let mut c = length * (1.0 + edge as f64);
+    if let Some(gain) = req.gain {
+        c += length * req.gain_weight * (1.0 - gain[to] as f64);
+    }
+    c
+}
+
+/// The consistent heuristic towards `req.goal`: the space's own, plus what a gain bound
+/// guarantees beyond its disc (see [`GainBound`]).
+pub(crate) fn heuristic<'a, S: Space + ?Sized>(
+    space: &'a S,
+    req: &PlanRequest,
+) -> impl Fn(AreaId) -> f64 + 'a {
+    let goal = req.goal;
+    let bound = req.gain_bound.filter(|_| req.gain.is_some()).and_then(|b| {
+        let res = space.as_grid()?.resolution();
+        let k = req.gain_weight * (1.0 - (b.max_gain as f64).clamp(0.0, 1.0));
+        (k > 0.0).then_some((b.centre, b.radius + 2.0 * std::f64::consts::SQRT_2 * res, k))
+    });
+    move |a: AreaId| {
+        let base = space.heuristic(a, goal);
+        match bound {
+            Some((c, r, k)) => {
+                let p = space.centre(a);
+                let d = ((p.x - c.x) * (p.x - c.x) + (p.y - c.y) * (p.y - c.y)).sqrt();
+                base + k * (d - r).max(0.0)
+            }
+            None => base,
+        }
+    }
 }
 
 fn check(req: &PlanRequest, n: usize) -> Result<(), PlanError> {
