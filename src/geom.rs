@@ -23,7 +23,9 @@ impl Point2 {
     }
     /// Euclidean distance to `o`.
     pub fn dist(self, o: Point2) -> f64 {
-        (self.x - o.x).hypot(self.y - o.y)
+        // √(dx² + dy²), not `hypot`: map coordinates are far from overflow, and libm's hypot
+        // costs several times as much in the per-area loops.
+        self.dist2(o).sqrt()
     }
     /// Squared Euclidean distance to `o`.
     pub fn dist2(self, o: Point2) -> f64 {
@@ -32,7 +34,7 @@ impl Point2 {
     }
     /// Length of the vector.
     pub fn norm(self) -> f64 {
-        self.x.hypot(self.y)
+        (self.x * self.x + self.y * self.y).sqrt()
     }
     /// `self − o` (also `self - o`).
     #[allow(clippy::should_implement_trait)]
@@ -104,9 +106,7 @@ impl Pose2 {
     }
     /// Expresses the world point `p` in this pose's frame (x forward, y to the left).
     pub fn to_local(self, p: Point2) -> Point2 {
-        let (s, c) = self.heading.sin_cos();
-        let d = p.sub(self.position());
-        Point2::new(c * d.x + s * d.y, -s * d.x + c * d.y)
+        Frame::of(self).to_local(p)
     }
     /// Maps the point `p`, given in this pose's frame, to the world frame.
     pub fn to_world(self, p: Point2) -> Point2 {
@@ -240,5 +240,31 @@ mod tests {
         assert!(!point_in_polygon(Point2::new(2.5, 1.0), &sq));
         let t = segment_intersection(Point2::new(-1.0, 1.0), Point2::new(3.0, 1.0), sq[0], sq[3]);
         assert_relative_eq!(t.unwrap_or(f64::NAN), 0.25);
+    }
+}
+
+/// A pose's frame with its heading's sine and cosine worked out once, for mapping many points
+/// into it ([`Pose2::to_local`] gives the same bits).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    /// The frame's origin.
+    pub origin: Point2,
+    sin: f64,
+    cos: f64,
+}
+
+impl Frame {
+    /// The frame of `pose`.
+    pub fn of(pose: Pose2) -> Self {
+        let (sin, cos) = pose.heading.sin_cos();
+        Self { origin: pose.position(), sin, cos }
+    }
+
+    /// `p` in this frame: x along the heading, y to its left.
+    #[inline]
+    pub fn to_local(&self, p: Point2) -> Point2 {
+        let (s, c) = (self.sin, self.cos);
+        let d = p.sub(self.origin);
+        Point2::new(c * d.x + s * d.y, -s * d.x + c * d.y)
     }
 }

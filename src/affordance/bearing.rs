@@ -55,13 +55,45 @@ struct Eval<'a> {
     s: &'a BearingSector,
     target: Point2,
     heading: f64,
+    /// The sector's axis as a unit vector, and the cosines of the angles from it within which
+    /// the value is surely 1 and beyond which surely 0 (`None` where the test would be too
+    /// close to call in rounding): most areas skip the arctangent.
+    axis: Point2,
+    cos_inside: Option<f64>,
+    cos_outside: Option<f64>,
+}
+
+/// An angle margin, far above the rounding of atan2 and of a dot product.
+const MARGIN: f64 = 1e-6;
+
+impl<'a> Eval<'a> {
+    fn new(s: &'a BearingSector, target: Point2, heading: f64) -> Self {
+        let a = heading + s.centre;
+        let usable = |angle: f64| (1e-4..=PI - 1e-4).contains(&angle).then(|| angle.cos());
+        Self {
+            s,
+            target,
+            heading,
+            axis: Point2::new(a.cos(), a.sin()),
+            cos_inside: usable(s.half_width - MARGIN),
+            cos_outside: usable(s.half_width + s.soft + MARGIN),
+        }
+    }
 }
 
 impl Evaluator for Eval<'_> {
     fn value(&self, _a: AreaId, at: Point2) -> f32 {
         let d = at.sub(self.target);
-        if d.norm() < 1e-9 {
+        let r = d.norm();
+        if r < 1e-9 {
             return 1.0;
+        }
+        let along = d.x * self.axis.x + d.y * self.axis.y;
+        if self.cos_inside.is_some_and(|c| along > r * c) {
+            return 1.0;
+        }
+        if self.cos_outside.is_some_and(|c| along < r * c) {
+            return 0.0;
         }
         let rel = angle_diff(d.y.atan2(d.x), self.heading);
         let off = angle_diff(rel, self.s.centre).abs();
@@ -77,7 +109,7 @@ impl Affordance for BearingSector {
         self.validate()?;
         let t = ctx.target()?;
         let heading = if self.use_motion { t.motion_heading() } else { t.pose.heading };
-        Ok(Box::new(Eval { s: self, target: t.pose.position(), heading }))
+        Ok(Box::new(Eval::new(self, t.pose.position(), heading)))
     }
 }
 
@@ -104,10 +136,35 @@ mod tests {
     #[test]
     fn sector_wraps_around_pi() {
         let s = BearingSector::behind(0.3, 0.0).unwrap();
-        let ev = Eval { s: &s, target: Point2::default(), heading: 0.0 };
+        let ev = Eval::new(&s, Point2::default(), 0.0);
         // Bearings just either side of ±π are both inside.
         assert_eq!(ev.value(0, Point2::new(-1.0, 0.01)), 1.0);
         assert_eq!(ev.value(0, Point2::new(-1.0, -0.01)), 1.0);
         assert!(BearingSector::new(0.0, 4.0, 0.0).is_err());
+    }
+
+    proptest::proptest! {
+        /// The shortcut by dot product gives the arctangent's value bit for bit.
+        #[test]
+        fn the_dot_product_shortcut_changes_no_value(
+            centre in -7.0f64..7.0,
+            half_width in 0.0f64..=PI,
+            soft in proptest::prop_oneof![proptest::strategy::Just(0.0), 0.0f64..3.0],
+            heading in -7.0f64..7.0,
+            x in -5.0f64..5.0,
+            y in -5.0f64..5.0,
+        ) {
+            let s = BearingSector { centre, half_width, soft, use_motion: false };
+            let ev = Eval::new(&s, Point2::new(0.3, -0.2), heading);
+            let at = Point2::new(x, y);
+            let d = at.sub(ev.target);
+            let slow = if d.norm() < 1e-9 {
+                1.0
+            } else {
+                let rel = angle_diff(d.y.atan2(d.x), heading);
+                soft_interval(angle_diff(rel, centre).abs(), 0.0, half_width, soft) as f32
+            };
+            proptest::prop_assert_eq!(ev.value(0, at).to_bits(), slow.to_bits());
+        }
     }
 }

@@ -8,7 +8,7 @@
 //! g(x, y) = exp(−(x²/2σ_x² + y²/2σ_y²)),  value = 1 − amplitude · max over people of g.
 
 use super::{Affordance, AffordanceError, Context, Evaluator, Support, check};
-use crate::geom::{Point2, Pose2};
+use crate::geom::{Frame, Point2, Pose2};
 use crate::space::AreaId;
 use crate::state::EntityKind;
 use serde::{Deserialize, Serialize};
@@ -72,6 +72,7 @@ impl PersonalSpace {
 
 struct Person {
     frame: Pose2,
+    local: Frame,
     front: f64,
     /// Beyond this squared distance the Gaussian is below e⁻⁴⁰, which leaves 1 − g at 1 in
     /// f32: the person can be skipped without changing a value.
@@ -91,7 +92,7 @@ impl Evaluator for Eval<'_> {
             if at.dist2(p.frame.position()) > p.negligible2 {
                 continue;
             }
-            let l = p.frame.to_local(at);
+            let l = p.local.to_local(at);
             let sx = if l.x >= 0.0 { p.front } else { self.s.sigma_back };
             let sy = self.s.sigma_side;
             let e = 0.5 * (l.x * l.x / (sx * sx) + l.y * l.y / (sy * sy));
@@ -119,11 +120,8 @@ impl Affordance for PersonalSpace {
                 let p = e.pose.position();
                 let front = self.sigma_front * (1.0 + self.speed_factor * e.speed());
                 let sigma = front.max(self.sigma_side).max(self.sigma_back);
-                Person {
-                    frame: Pose2::new(p.x, p.y, e.motion_heading()),
-                    front,
-                    negligible2: 80.0 * sigma * sigma,
-                }
+                let frame = Pose2::new(p.x, p.y, e.motion_heading());
+                Person { frame, local: Frame::of(frame), front, negligible2: 80.0 * sigma * sigma }
             })
             .collect();
         // One disc holding every person's cut-off zone.
