@@ -410,6 +410,12 @@ impl Selector {
         pool: &mut Pool,
         known: &dyn Fn(&Selector, AreaId) -> bool,
     ) {
+        // Each search heads for the candidates of the regions reached already (any known area
+        // on the way ends it too); the order does not change what it finds, only how soon.
+        let reached_candidates: Vec<AreaId> =
+            pool.unblocked.iter().copied().filter(|&a| pool.reached[self.region(a)]).collect();
+        let disc = (!reached_candidates.is_empty()).then(|| disc_heuristic(space, &reached_candidates));
+        let towards = |a: AreaId| disc.as_ref().map_or(0.0, |h| h(a));
         for k in 0..pool.unblocked.len() {
             let seed = pool.unblocked[k];
             let r = self.region(seed);
@@ -417,7 +423,7 @@ impl Selector {
                 continue;
             }
             let reached = &pool.reached;
-            let meets = self.meets(space, blocked, seed, &|sel, a| {
+            let meets = self.meets(space, blocked, seed, &towards, &|sel, a| {
                 known(sel, a) || (sel.is_candidate(a) && reached[sel.region(a)])
             });
             if meets {
@@ -426,19 +432,21 @@ impl Selector {
         }
     }
 
-    /// Whether a search from `seed` meets an area that `known` says is reachable from the
-    /// robot: then `seed` is too, on a space whose moves go both ways.
+    /// Whether a search from `seed` (A* with the consistent heuristic `h`) meets an area that
+    /// `known` says is reachable from the robot: then `seed` is too, on a space whose moves go
+    /// both ways.
     fn meets<S: Space + ?Sized>(
         &mut self,
         space: &S,
         blocked: Option<&[bool]>,
         seed: AreaId,
+        h: &dyn Fn(AreaId) -> f64,
         known: &dyn Fn(&Selector, AreaId) -> bool,
     ) -> bool {
         let mut back = std::mem::take(&mut self.back);
         let mut found = false;
         if back.begin(space, seed, blocked).is_ok() {
-            while let Some((a, _)) = back.settle(space, blocked, |_| 0.0) {
+            while let Some((a, _)) = back.settle(space, blocked, h) {
                 if known(self, a) {
                     found = true;
                     break;
