@@ -90,14 +90,16 @@ fn grid_costmap(grid: &crate::space::GridSpace, inflation: &Inflation) -> AreaMa
     const CHUNK: usize = 1 << 14;
     let n = grid.len();
     let mut cost = vec![0.0f32; n];
-    let d2 = if inflation.inflation_radius > 0.0 { Some(grid.squared_distance_transform()) } else { None };
+    let d2 = if inflation.inflation_radius > 0.0 { Some(grid.squared_distance_transform_u32()) } else { None };
     let res = grid.resolution();
     cost.par_chunks_mut(CHUNK).enumerate().for_each(|(k, chunk)| {
         for (i, c) in chunk.iter_mut().enumerate() {
             let a = k * CHUNK + i;
             let base = grid.static_cost(a);
             *c = match &d2 {
-                Some(d2) => base.max(inflation.cost_at(d2[a].sqrt() * res)),
+                // NONE (no obstacle) is ∞ in the f64 transform: no inflation.
+                Some(d2) if d2[a] == crate::space::edt::NONE => base,
+                Some(d2) => base.max(inflation.cost_at((d2[a] as f64).sqrt() * res)),
                 None => base,
             };
         }
@@ -140,6 +142,9 @@ mod tests {
         let dist = g.obstacle_distance().unwrap();
         let general: Vec<f32> = (0..g.len()).map(|a| g.static_cost(a).max(inf.cost_at(dist[a]))).collect();
         assert_eq!(&costmap(&g, &inf)[..], &general[..]);
+        // No obstacle at all: nothing is inflated.
+        let open = GridSpace::from_ascii(&["....", "...."], 0.1, Point2::default(), ".", "").unwrap();
+        assert!(costmap(&open, &inf).iter().all(|&c| c == 0.0));
     }
 
     #[test]

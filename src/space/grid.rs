@@ -377,6 +377,12 @@ impl GridSpace {
         super::edt::squared_distance_transform(self.width, self.height, |a| self.flags[a] & PASSABLE == 0)
     }
 
+    /// [`GridSpace::squared_distance_transform`] in whole cells², without the copy to `f64`:
+    /// [`super::edt::NONE`] where the map has no obstacle.
+    pub fn squared_distance_transform_u32(&self) -> Vec<u32> {
+        super::edt::squared_distance_transform_u32(self.width, self.height, |a| self.flags[a] & PASSABLE == 0)
+    }
+
     /// Octile distance between two cells, metres.
     #[inline]
     fn octile(&self, a: AreaId, b: AreaId) -> f64 {
