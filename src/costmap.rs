@@ -90,7 +90,8 @@ fn grid_costmap(grid: &crate::space::GridSpace, inflation: &Inflation) -> AreaMa
     const CHUNK: usize = 1 << 14;
     let n = grid.len();
     let mut cost = vec![0.0f32; n];
-    let d2 = if inflation.inflation_radius > 0.0 { Some(grid.squared_distance_transform_u32()) } else { None };
+    let d2 =
+        if inflation.inflation_radius > 0.0 { Some(grid.squared_distance_transform_u32()) } else { None };
     let res = grid.resolution();
     cost.par_chunks_mut(CHUNK).enumerate().for_each(|(k, chunk)| {
         for (i, c) in chunk.iter_mut().enumerate() {

@@ -85,6 +85,45 @@ fn the_small_experiment_writes_its_table_figures_and_data() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `--seeds N` runs the experiment for N seeds and summarises them: per method, one mean and
+/// one spread per n, and a count of the seeds whose error falls.
+#[test]
+fn several_seeds_are_summarised() {
+    let args = [
+        "experiment",
+        "following",
+        "--runs",
+        "2",
+        "--demos",
+        "2",
+        "--steps",
+        "400",
+        "--max-test",
+        "40",
+        "--held-out",
+        "--seeds",
+        "3",
+        "--json",
+    ];
+    let out = stam(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(v["seeds"]["count"], 3);
+    let methods = v["seeds"]["methods"].as_array().expect("methods");
+    assert_eq!(methods.len(), 5);
+    for m in methods {
+        let means = m["distance_error_mean"].as_array().expect("means");
+        assert_eq!(means.len(), 2);
+        assert!(means.iter().all(|x| x.as_f64().is_some_and(|x| x.is_finite() && x >= 0.0)), "{m}");
+        let falling = m["falling"].as_u64().expect("falling");
+        assert!(falling <= 3, "{m}");
+        assert!(m["distance_error_std"][0].as_f64().is_some_and(|s| s >= 0.0), "{m}");
+    }
+    // The first seed's table is the one printed beside the summary.
+    assert_eq!(v["setup"]["seed"], 0);
+    assert_eq!(v["by_demos"].as_array().map(Vec::len), Some(2));
+}
+
 #[test]
 fn bad_experiment_arguments_exit_2() {
     for (args, says) in [
@@ -96,6 +135,7 @@ fn bad_experiment_arguments_exit_2() {
         (&["--lambda", "1.5"][..], "λ"),
         (&["--steps", "50"][..], "too few"),
         (&["--block-seconds=-1"][..], "block_seconds"),
+        (&["--seeds", "0"][..], "--seeds"),
     ] {
         let out = stam(&[&["experiment", "following"][..], args].concat());
         let err = String::from_utf8_lossy(&out.stderr);

@@ -35,6 +35,12 @@ pub struct FollowingArgs {
     /// Seed of every random choice.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// Run the whole experiment for seeds seed, seed + 1, …, seed + N − 1 and summarise:
+    /// per method and n, the mean and spread of the errors over the seeds, and in how many
+    /// seeds the distance error at the largest n is below the one at n = 1. The figures and
+    /// demonstrations are the first seed's.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    seeds: u64,
     /// Steps of 0.1 s per demonstration.
     #[arg(long, default_value_t = 1000)]
     steps: usize,
@@ -94,23 +100,40 @@ fn following(a: FollowingArgs) -> Result<ExitCode> {
     }
 
     let t0 = Instant::now();
-    let demos = stam::experiment::record_demonstrations(&fw, &setup)?;
     let jobs = setup.demos * setup.runs * setup.methods.len();
-    let bar = indicatif::ProgressBar::new(jobs as u64);
+    let bar = indicatif::ProgressBar::new(jobs as u64 * a.seeds);
     bar.set_style(
         indicatif::ProgressStyle::with_template(
-            "{prefix} [{bar:40}] {pos}/{len} (n, run, method) jobs · {elapsed} (eta {eta})",
+            "{prefix} [{bar:40}] {pos}/{len} (seed, n, run, method) jobs · {elapsed} (eta {eta})",
         )
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
         .progress_chars("=> "),
     );
     bar.set_prefix("following experiment");
-    let report =
-        stam::experiment::run_following(&fw, &setup, &demos, &|done, _| bar.set_position(done as u64))?;
+    let mut reports: Vec<Report> = Vec::new();
+    let mut first_demos = Vec::new();
+    for k in 0..a.seeds {
+        let seeded = FollowingSetup { seed: a.seed + k, ..setup.clone() };
+        let demos = stam::experiment::record_demonstrations(&fw, &seeded)?;
+        let base = k * jobs as u64;
+        let report = stam::experiment::run_following(&fw, &seeded, &demos, &|done, _| {
+            bar.set_position(base + done as u64)
+        })?;
+        if k == 0 {
+            first_demos = demos;
+        }
+        reports.push(report);
+    }
     bar.finish_and_clear();
+    let demos = first_demos;
+    let report = reports[0].clone();
+    let summary = (a.seeds > 1).then(|| stam::experiment::summarise_seeds(&reports));
     let seconds = t0.elapsed().as_secs_f64();
 
-    let json = to_json(&world.path, &setup, &report, seconds);
+    let mut json = to_json(&world.path, &setup, &report, seconds);
+    if let Some(summary) = &summary {
+        json["seeds"] = serde_json::json!({ "from": a.seed, "count": a.seeds, "methods": summary });
+    }
     if let Some(dir) = &a.out {
         for (i, d) in demos.iter().enumerate() {
             let p = dir.join(format!("demo-{}.csv", i + 1));
@@ -127,6 +150,9 @@ fn following(a: FollowingArgs) -> Result<ExitCode> {
         say!("{}", serde_json::to_string_pretty(&json)?)?;
     } else {
         print_table(&world.path, &setup, &report, seconds, a.out.as_deref())?;
+        if let Some(summary) = &summary {
+            print_seeds(summary, a.seed, setup.demos)?;
+        }
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -226,6 +252,27 @@ fn print_table(world: &Path, s: &FollowingSetup, r: &Report, seconds: f64, out: 
     say!("{:.1} s", seconds)?;
     if let Some(dir) = out {
         say!("figures, demonstrations and results.json → {}", dir.display())?;
+    }
+    Ok(())
+}
+
+/// The summary over seeds: mean ± std of the distance error per n, and how often it falls.
+fn print_seeds(summary: &[stam::experiment::SeedSummary], from: u64, demos: usize) -> Result<()> {
+    let Some(first) = summary.first() else { return Ok(()) };
+    say!(
+        "over {} seeds ({from}..{}): distance error (m), mean ± std over the seeds; seeds where it is lower at n = {demos} than at n = 1",
+        first.seeds,
+        from + first.seeds as u64 - 1
+    )?;
+    for m in summary {
+        let cols: Vec<String> = m
+            .distance_error_mean
+            .iter()
+            .zip(&m.distance_error_std)
+            .enumerate()
+            .map(|(n, (mu, sd))| format!("n = {}: {mu:.3} ± {sd:.3}", n + 1))
+            .collect();
+        say!("  {:<32} {}   falling in {}/{}", m.method.label(), cols.join("   "), m.falling, m.seeds)?;
     }
     Ok(())
 }
