@@ -473,6 +473,13 @@ mod tests {
     use crate::space::GridSpace;
     use proptest::prelude::*;
 
+    /// A square grid of `width` columns, walls where `walls` says.
+    fn walled(walls: &[bool], width: usize, res: f64) -> GridSpace {
+        use crate::space::Occupancy;
+        let occ = walls.iter().map(|&w| if w { Occupancy::Occupied } else { Occupancy::Free }).collect();
+        GridSpace::new(width, walls.len() / width, res, Point2::default(), occ, Default::default()).unwrap()
+    }
+
     fn request<'a>(start: AreaId, goal: AreaId, gain: &'a [f32], blocked: &'a [bool]) -> PlanRequest<'a> {
         PlanRequest {
             start,
@@ -566,12 +573,7 @@ mod tests {
             start in 0usize..400,
             goal in 0usize..400,
         ) {
-            let rows: Vec<String> = walls
-                .chunks(20)
-                .map(|r| r.iter().map(|&w| if w { '#' } else { '.' }).collect())
-                .collect();
-            let rows: Vec<&str> = rows.iter().map(String::as_str).collect();
-            let g = GridSpace::from_ascii(&rows, 0.1, Point2::default(), ".", "").unwrap();
+            let g = walled(&walls, 20, 0.1);
             prop_assume!(g.passable(start));
             let gain: Vec<f32> = if plateau { vec![1.0; 400] } else { gains };
             let blocked = vec![false; 400];
@@ -619,12 +621,7 @@ mod tests {
             start in 0usize..256,
             bounded in proptest::bool::ANY,
         ) {
-            let rows: Vec<String> = walls
-                .chunks(16)
-                .map(|r| r.iter().map(|&w| if w { '#' } else { '.' }).collect())
-                .collect();
-            let rows: Vec<&str> = rows.iter().map(String::as_str).collect();
-            let g = GridSpace::from_ascii(&rows, 0.5, Point2::default(), ".", "").unwrap();
+            let g = walled(&walls, 16, 0.5);
             let mut lpa = Lifelong::new();
             let mut astar = AStar::new();
             let mut prev: Option<(Vec<f32>, Vec<bool>)> = None;

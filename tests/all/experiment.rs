@@ -85,27 +85,17 @@ fn the_small_experiment_writes_its_table_figures_and_data() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A small held-out experiment (2 demonstrations, 2 runs, JSON) with `more` arguments.
+fn held_out<'a>(more: &[&'a str]) -> Vec<&'a str> {
+    let base = ["experiment", "following", "--runs", "2", "--demos", "2", "--held-out", "--json"];
+    [&base[..], more].concat()
+}
+
 /// `--seeds N` runs the experiment for N seeds and summarises them: per method, one mean and
 /// one spread per n, and a count of the seeds whose error falls.
 #[test]
 fn several_seeds_are_summarised() {
-    let args = [
-        "experiment",
-        "following",
-        "--runs",
-        "2",
-        "--demos",
-        "2",
-        "--steps",
-        "400",
-        "--max-test",
-        "40",
-        "--held-out",
-        "--seeds",
-        "3",
-        "--json",
-    ];
-    let out = stam(&args);
+    let out = stam(&held_out(&["--steps", "400", "--max-test", "40", "--seeds", "3"]));
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
     assert_eq!(v["seeds"]["count"], 3);
@@ -147,21 +137,7 @@ fn bad_experiment_arguments_exit_2() {
 
 #[test]
 fn a_held_out_demonstration_tests_every_n() {
-    let args = [
-        "experiment",
-        "following",
-        "--runs",
-        "2",
-        "--demos",
-        "2",
-        "--steps",
-        "600",
-        "--max-test",
-        "50",
-        "--held-out",
-        "--json",
-    ];
-    let out = stam(&args);
+    let out = stam(&held_out(&["--steps", "600", "--max-test", "50"]));
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
     assert_eq!(v["setup"]["test"], "held-out demonstration 3");
