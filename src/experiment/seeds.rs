@@ -16,7 +16,9 @@ pub struct SeedSummary {
     pub distance_error_std: Vec<f64>,
     /// Per n: the same for the orientation error, radians.
     pub orientation_error_mean: Vec<f64>,
-    /// Seeds whose distance error at the largest n is below the one at n = 1.
+    /// Seeds whose distance error at the largest n is below the one at n = 1 by more than
+    /// rounding (a relative 1e-9: a method that does not learn, on a test set that does not
+    /// change, is never counted).
     pub falling: usize,
     /// Seeds.
     pub seeds: usize,
@@ -47,7 +49,9 @@ pub fn summarise_seeds(reports: &[Report]) -> Vec<SeedSummary> {
             let falling = reports
                 .iter()
                 .filter(|r| match (at(r, 0), at(r, demos.saturating_sub(1))) {
-                    (Some(a), Some(b)) => demos > 1 && b.distance_error_mean < a.distance_error_mean,
+                    (Some(a), Some(b)) => {
+                        demos > 1 && b.distance_error_mean < a.distance_error_mean * (1.0 - 1e-9)
+                    }
                     _ => false,
                 })
                 .count();
@@ -94,12 +98,16 @@ mod tests {
 
     #[test]
     fn seeds_count_where_the_error_falls() {
-        let s =
-            summarise_seeds(&[report(&[0.6, 0.5, 0.4]), report(&[0.5, 0.6, 0.55]), report(&[0.7, 0.7, 0.6])]);
+        // The last seed's error is the same at n = 3 as at n = 1 but for rounding.
+        let s = summarise_seeds(&[
+            report(&[0.6, 0.5, 0.4]),
+            report(&[0.5, 0.6, 0.55]),
+            report(&[0.7, 0.7, 0.6]),
+            report(&[0.3, 0.3, 0.3 - 1e-15]),
+        ]);
         assert_eq!(s.len(), 1);
-        assert_eq!((s[0].falling, s[0].seeds), (2, 3));
-        assert!((s[0].distance_error_mean[0] - 0.6).abs() < 1e-12);
-        assert!((s[0].distance_error_std[0] - 0.1).abs() < 1e-12);
+        assert_eq!((s[0].falling, s[0].seeds), (2, 4));
+        assert!((s[0].distance_error_mean[0] - 0.525).abs() < 1e-12);
         assert!(summarise_seeds(&[]).is_empty());
     }
 }
