@@ -100,17 +100,6 @@ impl Lifelong {
         Self::default()
     }
 
-    /// Forgets the kept search: the next query starts from scratch.
-    pub fn reset(&mut self) {
-        self.root = None;
-        self.pending = None;
-    }
-
-    /// Areas expanded by the last query (by both phases of a fresh start).
-    pub fn expanded(&self) -> usize {
-        self.expanded
-    }
-
     /// Records that the gain or blocked flag of `changed` areas may differ at the next query
     /// from the last one; `None` says any area may have, and the next query starts afresh.
     /// Call it after every change of the maps, whether or not a query follows.
@@ -216,7 +205,7 @@ impl Lifelong {
                 continue; // closed already
             }
             let g = node.rhs;
-            if past(g + h(u), bound) {
+            if bound.is_finite() && past(g + h(u), bound) {
                 break;
             }
             self.nodes[u].g = g;
@@ -283,9 +272,10 @@ impl Lifelong {
         let goal = req.goal;
         let mut steps = std::mem::take(&mut self.steps);
         let mut out = Vec::new();
+        let h_goal = h(goal);
         while let Some(&Reverse((k1, k2, u))) = self.heap.peek() {
             let gn = self.nodes[goal];
-            if gn.g == gn.rhs && gn.g.is_finite() && past(f64::from_bits(k1), key(gn, h(goal)).0) {
+            if gn.g == gn.rhs && gn.g.is_finite() && past(f64::from_bits(k1), key(gn, h_goal).0) {
                 break;
             }
             self.heap.pop();
