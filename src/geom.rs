@@ -204,6 +204,32 @@ pub fn point_segment_distance(p: Point2, a: Point2, b: Point2) -> f64 {
     p.dist(a.add(ab.scale(t)))
 }
 
+/// A pose's frame with its heading's sine and cosine worked out once, for mapping many points
+/// into it ([`Pose2::to_local`] gives the same bits).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    /// The frame's origin.
+    pub origin: Point2,
+    sin: f64,
+    cos: f64,
+}
+
+impl Frame {
+    /// The frame of `pose`.
+    pub fn of(pose: Pose2) -> Self {
+        let (sin, cos) = pose.heading.sin_cos();
+        Self { origin: pose.position(), sin, cos }
+    }
+
+    /// `p` in this frame: x along the heading, y to its left.
+    #[inline]
+    pub fn to_local(&self, p: Point2) -> Point2 {
+        let (s, c) = (self.sin, self.cos);
+        let d = p.sub(self.origin);
+        Point2::new(c * d.x + s * d.y, -s * d.x + c * d.y)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -240,31 +266,5 @@ mod tests {
         assert!(!point_in_polygon(Point2::new(2.5, 1.0), &sq));
         let t = segment_intersection(Point2::new(-1.0, 1.0), Point2::new(3.0, 1.0), sq[0], sq[3]);
         assert_relative_eq!(t.unwrap_or(f64::NAN), 0.25);
-    }
-}
-
-/// A pose's frame with its heading's sine and cosine worked out once, for mapping many points
-/// into it ([`Pose2::to_local`] gives the same bits).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Frame {
-    /// The frame's origin.
-    pub origin: Point2,
-    sin: f64,
-    cos: f64,
-}
-
-impl Frame {
-    /// The frame of `pose`.
-    pub fn of(pose: Pose2) -> Self {
-        let (sin, cos) = pose.heading.sin_cos();
-        Self { origin: pose.position(), sin, cos }
-    }
-
-    /// `p` in this frame: x along the heading, y to its left.
-    #[inline]
-    pub fn to_local(&self, p: Point2) -> Point2 {
-        let (s, c) = (self.sin, self.cos);
-        let d = p.sub(self.origin);
-        Point2::new(c * d.x + s * d.y, -s * d.x + c * d.y)
     }
 }

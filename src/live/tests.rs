@@ -53,8 +53,9 @@ fn same_bits(a: &[f32], b: &[f32]) -> bool {
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(16))]
-    /// Over random tracks, with a robot that drives or waits, the incremental loop and one that recomputes everything at every
-    /// tick give the same maps bit for bit, the same β and the same path.
+    /// Over random tracks, with a robot that drives or waits, the incremental loop and one that
+    /// recomputes everything at every tick give the same maps bit for bit, the same β and the
+    /// same path.
     #[test]
     fn incremental_ticks_equal_full_recomputes(
         alice in proptest::collection::vec((1.5f64..10.5, 1.5f64..6.5), 2..5),
