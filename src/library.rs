@@ -212,7 +212,7 @@ mod tests {
         let columns = ["x", "y", "cos", "sin"].iter().map(|s| s.to_string()).collect();
         l.insert(
             "learned-follow",
-            Signature::Learned(Learned { frame: Some(Frame::Target), columns, model }),
+            Signature::Learned(Learned { frame: Some(Frame::Target), columns, model, context: Vec::new() }),
         );
         l
     }

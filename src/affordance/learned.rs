@@ -14,12 +14,17 @@
 //! between cell centres and no area comes near it. The whole map is computed when the
 //! affordance is prepared (row by row on a grid, area by area elsewhere).
 //!
+//! - **With context** ([`Learned::context`], target frame only): the model is
+//!   p(c₁ … c_m, x, y, cos α, sin α), the context features of the situation first
+//!   ([`ContextFeature`]); GMR conditions it on the features of s_E(t) and E at the target, and
+//!   the rest is the target-frame case.
+//!
 //! [`Learned::preferred_heading`] gives the heading to hold at a point: the conditional mean of
 //! the heading given the target's pose and the position.
 
 use super::{Affordance, AffordanceError, Context, Evaluator};
 use crate::geom::{Point2, Pose2, wrap_angle};
-use crate::learn::{Frame, Gmm, GridSpec};
+use crate::learn::{ContextFeature, Frame, Gmm, GridSpec};
 use crate::space::{AreaId, Space};
 use serde::{Deserialize, Serialize};
 
@@ -34,6 +39,10 @@ pub struct Learned {
     pub columns: Vec<String>,
     /// The mixture θ = ⟨π_i, μ_i, Σ_i⟩.
     pub model: Gmm,
+    /// Context features the model's first dimensions hold, conditioned on at query time
+    /// (target frame only); empty: none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub context: Vec<ContextFeature>,
 }
 
 impl Learned {
@@ -44,22 +53,52 @@ impl Learned {
                 "a model of raw columns is not an affordance: fit it with a pose frame".into(),
             )
         })?;
-        if self.model.dim() != f.dim() {
+        if !self.context.is_empty() && f != Frame::Target {
+            return Err(AffordanceError::Learned("context features need the target frame".into()));
+        }
+        let need = f.dim() + self.context.len();
+        if self.model.dim() != need {
             return Err(AffordanceError::Learned(format!(
-                "a {f:?}-frame model needs {} dimensions, this one has {}",
-                f.dim(),
+                "a {f:?}-frame model with {} context features needs {need} dimensions, this one has {}",
+                self.context.len(),
                 self.model.dim()
             )));
         }
         Ok(f)
     }
 
+    /// The pose part of the model given the context `values` (one per [`Learned::context`]):
+    /// the model itself without context.
+    fn given(&self, values: &[f64]) -> Result<std::borrow::Cow<'_, Gmm>, AffordanceError> {
+        if self.context.is_empty() {
+            return Ok(std::borrow::Cow::Borrowed(&self.model));
+        }
+        if values.len() != self.context.len() {
+            return Err(AffordanceError::Learned(format!(
+                "{} context values for {} context features",
+                values.len(),
+                self.context.len()
+            )));
+        }
+        let dims: Vec<usize> = (0..values.len()).collect();
+        self.model
+            .condition(&dims, values)
+            .map(std::borrow::Cow::Owned)
+            .map_err(|e| AffordanceError::Learned(e.to_string()))
+    }
+
     /// The density of the follower's position, in the world frame, for a target at `target`.
     pub fn position_density(&self, target: Pose2) -> Result<Gmm, AffordanceError> {
+        self.position_density_in(target, &[])
+    }
+
+    /// [`Learned::position_density`] in a situation: `context` holds one value per
+    /// [`Learned::context`] feature (none for a model without context).
+    pub fn position_density_in(&self, target: Pose2, context: &[f64]) -> Result<Gmm, AffordanceError> {
         let bad = |e: crate::learn::LearnError| AffordanceError::Learned(e.to_string());
         match self.frame()? {
             Frame::Target => {
-                let local = self.model.marginal(&[0, 1]).map_err(bad)?;
+                let local = self.given(context)?.marginal(&[0, 1]).map_err(bad)?;
                 let (s, c) = target.heading.sin_cos();
                 let means = local
                     .means()
@@ -93,11 +132,17 @@ impl Learned {
 
     /// The heading the follower should hold at `p` for a target at `target`.
     pub fn preferred_heading(&self, target: Pose2, p: Point2) -> Result<f64, AffordanceError> {
+        self.preferred_heading_in(target, p, &[])
+    }
+
+    /// [`Learned::preferred_heading`] in a situation (`context` as for
+    /// [`Learned::position_density_in`]).
+    pub fn preferred_heading_in(&self, target: Pose2, p: Point2, context: &[f64]) -> Result<f64, AffordanceError> {
         let bad = |e: crate::learn::LearnError| AffordanceError::Learned(e.to_string());
         match self.frame()? {
             Frame::Target => {
                 let l = target.to_local(p);
-                let m = self.model.condition(&[0, 1], &[l.x, l.y]).map_err(bad)?.mean();
+                let m = self.given(context)?.condition(&[0, 1], &[l.x, l.y]).map_err(bad)?.mean();
                 Ok(wrap_angle(m[1].atan2(m[0]) + target.heading))
             }
             Frame::Absolute => {
@@ -112,6 +157,7 @@ impl Learned {
 struct Eval {
     values: Vec<f32>,
     target: crate::geom::Pose2,
+    context: Vec<f64>,
 }
 
 impl Evaluator for Eval {
@@ -119,7 +165,9 @@ impl Evaluator for Eval {
         self.values.get(a).copied().unwrap_or(0.0)
     }
     fn inputs(&self) -> Option<Vec<f64>> {
-        Some(vec![self.target.x, self.target.y, self.target.heading])
+        let mut v = vec![self.target.x, self.target.y, self.target.heading];
+        v.extend_from_slice(&self.context);
+        Some(v)
     }
     fn fill(&self, _space: &dyn Space, out: &mut [f32]) -> bool {
         if out.len() != self.values.len() {
@@ -156,12 +204,14 @@ fn densities(density: &Gmm, space: &dyn Space) -> Result<Vec<f64>, AffordanceErr
 
 impl Affordance for Learned {
     fn prepare<'a>(&'a self, ctx: &Context<'a>) -> Result<Box<dyn Evaluator + 'a>, AffordanceError> {
-        let target = ctx.target()?.pose;
-        let density = self.position_density(target)?;
+        let entity = ctx.target()?;
+        let target = entity.pose;
+        let context = crate::learn::context_values(&self.context, ctx.space, target, entity.velocity);
+        let density = self.position_density_in(target, &context)?;
         let d = densities(&density, ctx.space)?;
         let max = d.iter().copied().fold(0.0, f64::max);
         let inv = if max > 0.0 { 1.0 / max } else { 0.0 };
-        Ok(Box::new(Eval { values: d.iter().map(|v| (v * inv).clamp(0.0, 1.0) as f32).collect(), target }))
+        Ok(Box::new(Eval { values: d.iter().map(|v| (v * inv).clamp(0.0, 1.0) as f32).collect(), target, context }))
     }
 }
 
@@ -185,7 +235,7 @@ mod tests {
         }
         let (model, _) = Gmm::fit(&rows, frame.dim(), &FitOptions::new(2)).unwrap();
         let columns = (0..frame.dim()).map(|i| format!("f{i}")).collect();
-        Learned { frame: Some(frame), columns, model }
+        Learned { frame: Some(frame), columns, model, context: Vec::new() }
     }
 
     #[test]

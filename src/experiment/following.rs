@@ -35,7 +35,9 @@ use crate::affordance::{BearingSector, DistanceBand, Learned};
 use crate::compose::Phi;
 use crate::error::Error;
 use crate::geom::{Point2, Pose2, angle_diff};
-use crate::learn::{FitOptions, Frame, PoseFeatures, feature_names, select_by_bic};
+use crate::learn::{
+    ContextFeature, FitOptions, Frame, PoseFeatures, check_variance, context_values, feature_names, select_by_bic,
+};
 use crate::map::AreaMap;
 use crate::pipeline::{Config, Layer, Stam};
 use crate::select::{Criterion, SelectParams};
@@ -98,6 +100,10 @@ pub enum Method {
     Designed,
     /// A mixture over [x, y, cos α, sin α] of the follower in the target's frame.
     LearnedTarget,
+    /// A mixture over [speed, clearance, x, y, cos α, sin α]: the target's speed and the free
+    /// space around it ([`ContextFeature`]) before the target-frame pose, conditioned on the
+    /// test sample's features by GMR.
+    LearnedContext,
     /// The paper's mixture over [x_T, y_T, α_T, x_F, y_F, α_F], queried by GMR.
     LearnedAbsolute,
     /// No map, no situation: one pose in the target's frame, at the training samples' median
@@ -112,11 +118,12 @@ pub enum Method {
 
 impl Method {
     /// All methods, in report order.
-    pub const ALL: [Method; 5] = [
+    pub const ALL: [Method; 6] = [
         Method::Constant,
         Method::OracleConstant,
         Method::Designed,
         Method::LearnedTarget,
+        Method::LearnedContext,
         Method::LearnedAbsolute,
     ];
 
@@ -125,6 +132,7 @@ impl Method {
         match self {
             Method::Designed => "designed (band × behind)",
             Method::LearnedTarget => "learned, target frame",
+            Method::LearnedContext => "learned, target frame + context",
             Method::LearnedAbsolute => "learned, absolute (paper)",
             Method::Constant => "constant (training median)",
             Method::OracleConstant => "oracle constant (test set's)",
@@ -135,7 +143,7 @@ impl Method {
     pub fn frame(self) -> Option<Frame> {
         match self {
             Method::Designed | Method::Constant | Method::OracleConstant => None,
-            Method::LearnedTarget => Some(Frame::Target),
+            Method::LearnedTarget | Method::LearnedContext => Some(Frame::Target),
             Method::LearnedAbsolute => Some(Frame::Absolute),
         }
     }
@@ -419,6 +427,7 @@ type Made = (Vec<Layer>, Option<Learned>, Option<usize>);
 /// The STA layers `method` makes from `train` (composed by φ = product), with the learned
 /// signature and the number of components BIC chose.
 fn make_layer(
+    world: &FollowingWorld,
     method: Method,
     setup: &FollowingSetup,
     train: &[&DemoRow],
@@ -439,10 +448,23 @@ fn make_layer(
         let behind = BearingSector { use_motion: false, ..BearingSector::behind(0.6, 1.2)? };
         return Ok((vec![Layer::new("distance", band), Layer::new("behind", behind)], None, None));
     };
-    let x: Vec<f64> = train.iter().flat_map(|r| frame.features(r.target, r.follower)).collect();
+    let context: Vec<ContextFeature> =
+        if method == Method::LearnedContext { ContextFeature::ALL.to_vec() } else { Vec::new() };
+    let x: Vec<f64> = train
+        .iter()
+        .flat_map(|r| {
+            let mut row = context_values(&context, &world.grid, r.target, r.target_velocity);
+            row.extend(frame.features(r.target, r.follower));
+            row
+        })
+        .collect();
+    let d = context.len() + frame.dim();
+    check_variance(&x, d, &context)?;
     let opts = FitOptions { n_init: setup.n_init, seed, ..FitOptions::new(1) };
-    let sel = select_by_bic(&x, frame.dim(), setup.k_max, &opts)?;
-    let learned = Learned { frame: Some(frame), columns: feature_names(frame), model: sel.model };
+    let sel = select_by_bic(&x, d, setup.k_max, &opts)?;
+    let mut columns: Vec<String> = context.iter().map(|f| f.name().to_string()).collect();
+    columns.extend(feature_names(frame));
+    let learned = Learned { frame: Some(frame), columns, model: sel.model, context };
     Ok((vec![Layer::new("learned", learned.clone())], Some(learned), Some(sel.chosen_k)))
 }
 
@@ -484,7 +506,7 @@ fn job(
     let train_rows = &rows[..train];
     let test_rows = if setup.held_out { &held_out[..] } else { &rows[train..train + test] };
     let fit_seed = sub_seed(setup.seed, &[2, n as u64, run as u64, method as u64]);
-    let (layers, model, components) = make_layer(method, setup, train_rows, test_rows, fit_seed)?;
+    let (layers, model, components) = make_layer(world, method, setup, train_rows, test_rows, fit_seed)?;
     let mut config = Config::new(layers);
     config.phi = Phi::Product;
     config.lambda = setup.lambda;
@@ -499,11 +521,8 @@ fn job(
         model: if run == 0 { model } else { None },
     };
     for r in test_rows {
-        let state = WorldState::new(
-            r.t,
-            vec![Entity::new("target", EntityKind::Robot, r.target)],
-            vec![task.clone()],
-        )?;
+        let target = Entity { velocity: r.target_velocity, ..Entity::new("target", EntityKind::Robot, r.target) };
+        let state = WorldState::new(r.t, vec![target], vec![task.clone()])?;
         let from = Pose2::new(r.target.x, r.target.y, r.target.heading);
         let decision = stam.decide(&world.grid, &world.cost, &state, &task, from)?;
         let Ok(goal) = decision.goal else {
@@ -568,7 +587,12 @@ mod tests {
     #[test]
     fn the_constant_pose_is_the_median_distance_and_the_circular_mean_bearing() {
         let target = Pose2::new(0.0, 0.0, 0.0);
-        let row = |x: f64, y: f64| DemoRow { t: 0.0, target, follower: Pose2::new(x, y, 0.0) };
+        let row = |x: f64, y: f64| DemoRow {
+            t: 0.0,
+            target,
+            follower: Pose2::new(x, y, 0.0),
+            target_velocity: Point2::default(),
+        };
         // Behind the target at 1, 2 and 4 m, bearings just either side of ±π.
         let rows = [row(-1.0, 0.1), row(-2.0, -0.2), row(-4.0, 0.05)];
         let refs: Vec<&DemoRow> = rows.iter().collect();

@@ -16,9 +16,11 @@
 //! | `gmr.rs` | conditioning a joint mixture on some of its dimensions |
 //! | `grid.rs` | a 2-D mixture's density over a regular grid, fast |
 //! | `pose.rs` | demonstrations as features: the target's frame or the paper's absolute poses |
+//! | `context.rs` | features of the situation a signature may condition on: speed, clearance |
 //! | `csv.rs` | reading demonstration CSV files |
 
 mod bic;
+mod context;
 mod csv;
 mod gmm;
 mod gmr;
@@ -27,6 +29,7 @@ pub mod kmeans;
 mod pose;
 
 pub use bic::{Candidate, Selection, select_by_bic};
+pub use context::{CLEARANCE_REACH, ContextFeature, check_variance, context_values};
 pub use csv::{Table, read_csv, read_csv_str};
 pub use gmm::{FitOptions, FitReport, Gmm, GmmParams, Init};
 pub use grid::GridSpec;

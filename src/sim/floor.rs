@@ -36,20 +36,12 @@ impl Floor {
                 }
                 let c = floor.grid.centre(a);
                 let surely_free =
-                    d - std::f64::consts::FRAC_1_SQRT_2 * res >= need && floor.edge_distance(c) >= need;
+                    d - std::f64::consts::FRAC_1_SQRT_2 * res >= need && floor.grid.edge_distance(c) >= need;
                 !surely_free && floor.clearance(c, need) < need
             })
             .collect();
         floor.blocked = blocked;
         floor
-    }
-
-    /// Distance from `p` to the map's border (0 outside the map).
-    fn edge_distance(&self, p: Point2) -> f64 {
-        let g = &self.grid;
-        let (res, o, p) = (g.resolution(), g.origin(), g.aligned(p));
-        let (fx, fy) = ((p.x - o.x) / res, (p.y - o.y) / res);
-        (fx.min(fy).min(g.width() as f64 - fx).min(g.height() as f64 - fy) * res).max(0.0)
     }
 
     /// The grid.
@@ -67,31 +59,10 @@ impl Floor {
         self.grid.locate(p).is_some_and(|a| !self.blocked[a])
     }
 
-    /// Distance from `p` to the nearest untraversable cell (or the map's edge), looked for out
-    /// to `reach` metres; `reach` when there is none that close.
+    /// Distance from `p` to the nearest untraversable cell or the map's edge, out to `reach`
+    /// ([`GridSpace::clearance`]).
     pub fn clearance(&self, p: Point2, reach: f64) -> f64 {
-        let g = &self.grid;
-        let edge = self.edge_distance(p);
-        let (res, o, p) = (g.resolution(), g.origin(), g.aligned(p));
-        let (fx, fy) = ((p.x - o.x) / res, (p.y - o.y) / res);
-        if edge <= 0.0 {
-            return 0.0;
-        }
-        let mut best = reach.min(edge);
-        let span = (reach / res).ceil() as isize + 1;
-        let (ci, cj) = (fx.floor() as isize, fy.floor() as isize);
-        for j in (cj - span).max(0)..=(cj + span).min(g.height() as isize - 1) {
-            for i in (ci - span).max(0)..=(ci + span).min(g.width() as isize - 1) {
-                if g.passable(g.id(i as usize, j as usize)) {
-                    continue;
-                }
-                // Point-to-square distance.
-                let dx = (i as f64 - fx).max(0.0).max(fx - (i + 1) as f64) * res;
-                let dy = (j as f64 - fy).max(0.0).max(fy - (j + 1) as f64) * res;
-                best = best.min(dx.hypot(dy));
-            }
-        }
-        best
+        self.grid.clearance(p, reach)
     }
 
     /// Whether the body fits at `p`: its disc touches no untraversable cell.

@@ -16,13 +16,13 @@ mod floor;
 mod target;
 mod unicycle;
 
-pub use expert::Expert;
+pub use expert::{Expert, ExpertStyle};
 pub use floor::Floor;
 pub use target::Wanderer;
 pub use unicycle::Unicycle;
 
 use crate::error::ParamError;
-use crate::geom::Pose2;
+use crate::geom::{Point2, Pose2};
 use crate::space::GridSpace;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -51,11 +51,13 @@ pub struct SimConfig {
     pub target_speed: f64,
     /// Robot radius for collisions and planning, metres.
     pub radius: f64,
+    /// How the expert chooses its spot.
+    pub expert: ExpertStyle,
 }
 
 impl Default for SimConfig {
     /// 10 Hz, 1.2–2.0 m following (human following studies), 0.4 s reaction, 10 % noise,
-    /// a lag every 20 s on average, target at up to 0.6 m/s, 0.18 m robots.
+    /// a lag every 20 s on average, target at up to 0.6 m/s, 0.18 m robots, the paper's expert.
     fn default() -> Self {
         Self {
             dt: 0.1,
@@ -68,6 +70,7 @@ impl Default for SimConfig {
             lag_rate: 0.05,
             target_speed: 0.6,
             radius: 0.18,
+            expert: ExpertStyle::Paper,
         }
     }
 }
@@ -112,6 +115,9 @@ pub struct DemoRow {
     pub target: Pose2,
     /// The follower's pose.
     pub follower: Pose2,
+    /// The target's velocity (its speed along its heading), m/s: what s_E(t) knows of its
+    /// motion.
+    pub target_velocity: Point2,
 }
 
 /// Runs one demonstration on `grid` from the two start poses.
@@ -129,7 +135,9 @@ pub fn simulate(
     let mut rows = Vec::with_capacity(cfg.steps);
     for k in 0..cfg.steps {
         let t = k as f64 * cfg.dt;
-        rows.push(DemoRow { t, target: wanderer.body.pose, follower: expert.body.pose });
+        let (p, v) = (wanderer.body.pose, wanderer.body.v);
+        let target_velocity = Point2::new(v * p.heading.cos(), v * p.heading.sin());
+        rows.push(DemoRow { t, target: p, follower: expert.body.pose, target_velocity });
         wanderer.step(&floor, cfg, &mut rng);
         expert.step(&floor, wanderer.body.pose, cfg, &mut rng);
     }
@@ -190,6 +198,38 @@ mod tests {
         }
         let share = in_band as f64 / rows.len() as f64;
         assert!(share > 0.6, "the expert keeps 1.0–2.6 m only {:.0} % of the time", 100.0 * share);
+    }
+
+    /// The situational expert keeps closer where the target's place is narrow than where it is
+    /// open, and the paper's expert does not care.
+    #[test]
+    fn the_situational_expert_keeps_closer_in_narrow_places() {
+        let scene = crate::scenes::apartment(0.1).unwrap();
+        let floor = Floor::new(scene.grid.clone(), SimConfig::default().radius);
+        let gap = |expert: ExpertStyle| {
+            let (mut narrow, mut open) = (Vec::new(), Vec::new());
+            for seed in 0..3 {
+                let cfg = SimConfig { steps: 1500, seed, expert, ..Default::default() };
+                let rows =
+                    simulate(&scene.grid, Pose2::new(3.0, 2.5, 0.0), Pose2::new(1.3, 2.5, 0.0), &cfg).unwrap();
+                for r in rows.iter().skip(50) {
+                    let o = Expert::openness(&floor, r.target.position());
+                    let d = r.target.position().dist(r.follower.position());
+                    if o < 0.3 {
+                        narrow.push(d);
+                    } else if o > 0.9 {
+                        open.push(d);
+                    }
+                }
+            }
+            assert!(narrow.len() > 100 && open.len() > 100, "{} narrow, {} open", narrow.len(), open.len());
+            let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+            eprintln!("{expert:?}: narrow {:.2} ({}) open {:.2} ({})", mean(&narrow), narrow.len(), mean(&open), open.len());
+            mean(&open) - mean(&narrow)
+        };
+        let (situational, paper) = (gap(ExpertStyle::Situational), gap(ExpertStyle::Paper));
+        assert!(situational > 0.25, "open minus narrow: {situational:.2} m");
+        assert!(situational > paper + 0.15, "situational {situational:.2} m, paper {paper:.2} m");
     }
 
     #[test]

@@ -377,6 +377,40 @@ impl GridSpace {
         super::edt::squared_distance_transform(self.width, self.height, |a| self.flags[a] & PASSABLE == 0)
     }
 
+    /// Distance from `p` to the map's edge, metres (0 outside the map).
+    pub fn edge_distance(&self, p: Point2) -> f64 {
+        let (res, o, p) = (self.resolution, self.origin, self.aligned(p));
+        let (fx, fy) = ((p.x - o.x) / res, (p.y - o.y) / res);
+        (fx.min(fy).min(self.width as f64 - fx).min(self.height as f64 - fy) * res).max(0.0)
+    }
+
+    /// Distance from `p` to the nearest untraversable cell (or the map's edge), looked for out
+    /// to `reach` metres; `reach` when there is none that close. A scan of the cells within
+    /// `reach`, for one point (the whole map's distances are [`Space::obstacle_distance`]).
+    pub fn clearance(&self, p: Point2, reach: f64) -> f64 {
+        let edge = self.edge_distance(p);
+        let (res, o, p) = (self.resolution, self.origin, self.aligned(p));
+        let (fx, fy) = ((p.x - o.x) / res, (p.y - o.y) / res);
+        if edge <= 0.0 {
+            return 0.0;
+        }
+        let mut best = reach.min(edge);
+        let span = (reach / res).ceil() as isize + 1;
+        let (ci, cj) = (fx.floor() as isize, fy.floor() as isize);
+        for j in (cj - span).max(0)..=(cj + span).min(self.height as isize - 1) {
+            for i in (ci - span).max(0)..=(ci + span).min(self.width as isize - 1) {
+                if self.passable(self.id(i as usize, j as usize)) {
+                    continue;
+                }
+                // Point-to-square distance.
+                let dx = (i as f64 - fx).max(0.0).max(fx - (i + 1) as f64) * res;
+                let dy = (j as f64 - fy).max(0.0).max(fy - (j + 1) as f64) * res;
+                best = best.min(dx.hypot(dy));
+            }
+        }
+        best
+    }
+
     /// [`GridSpace::squared_distance_transform`] in whole cells², without the copy to `f64`:
     /// [`super::edt::NONE`] where the map has no obstacle.
     pub fn squared_distance_transform_u32(&self) -> Vec<u32> {

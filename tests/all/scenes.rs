@@ -111,6 +111,7 @@ fn learned_following_on_grid_and_graph() {
         frame: Some(Frame::Target),
         columns: vec!["x".into(), "y".into(), "c".into(), "s".into()],
         model,
+        context: Vec::new(),
     };
     let scene = stam::scenes::apartment(0.05).expect("scene");
     let alice = scene.state.entity("alice").expect("alice").pose;

@@ -50,6 +50,11 @@ pub struct FollowingArgs {
     /// Farthest following distance of the expert, metres.
     #[arg(long, default_value_t = 2.0)]
     d_max: f64,
+    /// The simulated expert: `paper` (a distance and a bearing behind that drift at random) or
+    /// `situational` (closer and straight behind in corridors, farther and to the side in the
+    /// open, farther when the target stops).
+    #[arg(long, value_enum, default_value_t = ExpertArg::Paper)]
+    expert: ExpertArg,
     /// λ of the gain map m = λ(1 − cost) + (1 − λ)·A_E.
     #[arg(long, default_value_t = 0.3)]
     lambda: f64,
@@ -72,6 +77,24 @@ pub struct FollowingArgs {
     json: bool,
 }
 
+/// The expert styles on the command line ([`stam::sim::ExpertStyle`]).
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum ExpertArg {
+    /// The paper's setup.
+    Paper,
+    /// The spot depends on the situation.
+    Situational,
+}
+
+impl From<ExpertArg> for stam::sim::ExpertStyle {
+    fn from(e: ExpertArg) -> Self {
+        match e {
+            ExpertArg::Paper => Self::Paper,
+            ExpertArg::Situational => Self::Situational,
+        }
+    }
+}
+
 pub fn run(command: ExperimentCommand) -> Result<ExitCode> {
     match command {
         ExperimentCommand::Following(args) => following(args),
@@ -89,6 +112,7 @@ fn following(a: FollowingArgs) -> Result<ExitCode> {
     setup.sim.d_min = a.d_min;
     setup.sim.d_max = a.d_max;
     setup.sim.radius = radius;
+    setup.sim.expert = a.expert.into();
     setup.lambda = a.lambda;
     setup.max_test = a.max_test;
     setup.block_seconds = a.block_seconds;
@@ -190,7 +214,7 @@ fn to_json(world: &Path, s: &FollowingSetup, r: &Report, seconds: f64) -> serde_
         "units": { "distance": "m", "orientation": "rad" },
         "setup": {
             "demos": s.demos, "runs": s.runs, "seed": s.seed, "steps_per_demo": s.sim.steps,
-            "dt": s.sim.dt, "warmup_s": s.warmup, "d_min": s.sim.d_min, "d_max": s.sim.d_max,
+            "dt": s.sim.dt, "expert": s.sim.expert, "warmup_s": s.warmup, "d_min": s.sim.d_min, "d_max": s.sim.d_max,
             "train_fraction": s.train_fraction, "max_test": s.max_test,
             "split": match s.block_seconds { None => "samples".to_string(), Some(b) => format!("blocks of {b} s") },
             "test": if s.held_out { format!("held-out demonstration {}", s.demos + 1) } else { "the rest of the split".to_string() }, "lambda": s.lambda,

@@ -127,7 +127,7 @@ pub fn learn(command: LearnCommand) -> Result<ExitCode> {
             if let Some(path) = out {
                 let mut lib =
                     if path.exists() { Library::load(&path).map_err(bad)? } else { Library::default() };
-                lib.insert(name, Signature::Learned(Learned { frame, columns: names, model: sel.model }));
+                lib.insert(name, Signature::Learned(Learned { frame, columns: names, model: sel.model, context: Vec::new() }));
                 lib.save(&path)?;
                 if !json {
                     say!("wrote {}", path.display())?;
