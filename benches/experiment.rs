@@ -38,7 +38,12 @@ fn bench(c: &mut Criterion) {
     });
 
     let model = select_by_bic(&x, 4, 8, &opts).expect("fit").model;
-    let learned = Learned { frame: Some(Frame::Target), columns: feature_names(Frame::Target), model, context: Vec::new() };
+    let learned = Learned {
+        frame: Some(Frame::Target),
+        columns: feature_names(Frame::Target),
+        model,
+        context: Vec::new(),
+    };
     let band = DistanceBand::new(1.2, 2.0, 0.6).expect("band");
     let behind = BearingSector { use_motion: false, ..BearingSector::behind(0.6, 1.2).expect("sector") };
     let task = Task::new(TaskKind::Follow, "target");

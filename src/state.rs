@@ -35,12 +35,16 @@ pub struct Entity {
     /// Free tags ("staff", "wheelchair").
     #[serde(default)]
     pub tags: Vec<String>,
+    /// Where it was recently: (time on the state's clock, seconds; position), oldest first.
+    /// Empty when nothing is known of its past ([`Entity::trail`] then assumes its velocity).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub history: Vec<(f64, Point2)>,
 }
 
 impl Entity {
     /// An entity at rest with no tags.
     pub fn new(id: impl Into<String>, kind: EntityKind, pose: Pose2) -> Self {
-        Self { id: id.into(), kind, pose, velocity: Point2::default(), tags: Vec::new() }
+        Self { id: id.into(), kind, pose, velocity: Point2::default(), tags: Vec::new(), history: Vec::new() }
     }
     /// The same entity moving at `velocity`.
     pub fn moving(mut self, velocity: Point2) -> Self {
@@ -50,6 +54,18 @@ impl Entity {
     /// Speed, m/s.
     pub fn speed(&self) -> f64 {
         self.velocity.norm()
+    }
+    /// How far it is, in a straight line, from where it was `seconds` before `now`: from the
+    /// latest [`Entity::history`] entry at or before `now − seconds` (the oldest entry when the
+    /// history does not reach back so far), or `speed · seconds` without a history.
+    pub fn trail(&self, now: f64, seconds: f64) -> f64 {
+        let then = now - seconds;
+        let Some(&(_, oldest)) = self.history.first() else { return self.speed() * seconds };
+        let past = match self.history.partition_point(|&(t, _)| t <= then) {
+            0 => oldest,
+            i => self.history[i - 1].1,
+        };
+        self.pose.position().dist(past)
     }
     /// Direction of motion when moving faster than 1 cm/s, else the heading.
     pub fn motion_heading(&self) -> f64 {
@@ -88,14 +104,17 @@ impl Task {
 /// Errors in a world state.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StateError {
-    /// A pose or velocity with NaN or infinity.
+    /// A pose, velocity or history with NaN or infinity.
     #[error("entity '{id}': {what} must be finite")]
     NotFinite {
         /// The entity.
         id: String,
-        /// "pose" or "velocity".
+        /// "pose", "velocity" or "history".
         what: &'static str,
     },
+    /// A history whose times go backwards.
+    #[error("entity '{0}': history must be oldest first")]
+    HistoryOrder(String),
     /// Two entities with one id.
     #[error("two entities have the id '{0}'")]
     DuplicateId(String),
@@ -140,6 +159,12 @@ impl WorldState {
             }
             if !e.velocity.is_finite() {
                 return Err(StateError::NotFinite { id: e.id.clone(), what: "velocity" });
+            }
+            if !e.history.iter().all(|(t, p)| t.is_finite() && p.is_finite()) {
+                return Err(StateError::NotFinite { id: e.id.clone(), what: "history" });
+            }
+            if e.history.windows(2).any(|w| w[1].0 < w[0].0) {
+                return Err(StateError::HistoryOrder(e.id.clone()));
             }
             if index.insert(e.id.clone(), i).is_some() {
                 return Err(StateError::DuplicateId(e.id.clone()));

@@ -53,8 +53,10 @@ impl Learned {
                 "a model of raw columns is not an affordance: fit it with a pose frame".into(),
             )
         })?;
-        if !self.context.is_empty() && f != Frame::Target {
-            return Err(AffordanceError::Learned("context features need the target frame".into()));
+        if !self.context.is_empty() && f == Frame::Absolute {
+            return Err(AffordanceError::Learned(
+                "context features need the target or the polar frame".into(),
+            ));
         }
         let need = f.dim() + self.context.len();
         if self.model.dim() != need {
@@ -127,7 +129,80 @@ impl Learned {
                 .condition(&[0, 1, 2], &[target.x, target.y, target.heading])
                 .and_then(|c| c.marginal(&[0, 1]))
                 .map_err(bad),
+            Frame::Polar => Err(AffordanceError::Learned(
+                "a polar-frame model is a density over range and bearing, not a Gaussian mixture over \
+                 positions: use Learned::scores"
+                    .into(),
+            )),
         }
+    }
+
+    /// The signature's score at every area of `space` for a target at `target` in a situation
+    /// (`context` as for [`Learned::position_density_in`]), unnormalised: the position density
+    /// in the target and absolute frames; in the polar frame the density of (r, cos β, sin β)
+    /// at each area's range and bearing from the target.
+    pub fn scores(
+        &self,
+        target: Pose2,
+        context: &[f64],
+        space: &dyn Space,
+    ) -> Result<Vec<f64>, AffordanceError> {
+        if self.frame()? != Frame::Polar {
+            return densities(&self.position_density_in(target, context)?, space);
+        }
+        let bad = |e: crate::learn::LearnError| AffordanceError::Learned(e.to_string());
+        let polar = self.given(context)?.marginal(&[0, 1, 2]).map_err(bad)?;
+        // An area is not a point: on a grid each component is widened by a cell's extent
+        // (variance h²/12 in range, (h/r)²/12 in cos β and sin β at its mean range r), so a
+        // component narrower than a cell still scores the cells it falls in.
+        let polar = match space.as_grid() {
+            Some(g) => {
+                let h2 = g.resolution() * g.resolution() / 12.0;
+                let covs = polar
+                    .means()
+                    .iter()
+                    .zip(polar.covariances())
+                    .map(|(m, c)| {
+                        let a = h2 / m[0].max(g.resolution()).powi(2);
+                        let mut c = c.clone();
+                        c[0] += h2;
+                        c[4] += a;
+                        c[8] += a;
+                        c
+                    })
+                    .collect();
+                Gmm::new(polar.weights().to_vec(), polar.means().to_vec(), covs).map_err(bad)?
+            }
+            None => polar,
+        };
+        // Past every component's mean range + 6 σ the density is under e⁻¹⁸ of that
+        // component's peak: those areas score 0 and are not evaluated.
+        let reach = polar
+            .means()
+            .iter()
+            .zip(polar.covariances())
+            .map(|(m, c)| m[0] + 6.0 * c[0].sqrt())
+            .fold(0.0, f64::max);
+        let mut near = Vec::new();
+        space.areas_within(target.position(), reach, &mut near);
+        let pts: Vec<f64> = near
+            .iter()
+            .flat_map(|&a| {
+                let l = target.to_local(space.centre(a));
+                let r = l.norm();
+                let (c, s) = if r > 0.0 { (l.x / r, l.y / r) } else { (1.0, 0.0) };
+                [r, c, s]
+            })
+            .collect();
+        // A density over (r, β) is one over positions times r (the area element r dr dβ):
+        // divided by r it is the position density, which does not favour far rings.
+        let floor = space.as_grid().map_or(0.05, |g| 0.5 * g.resolution());
+        let mut out = vec![0.0; space.len()];
+        for ((&a, v), p) in near.iter().zip(polar.score_samples(&pts).map_err(bad)?).zip(pts.chunks_exact(3))
+        {
+            out[a] = v.exp() / p[0].max(floor);
+        }
+        Ok(out)
     }
 
     /// The heading the follower should hold at `p` for a target at `target`.
@@ -137,7 +212,12 @@ impl Learned {
 
     /// [`Learned::preferred_heading`] in a situation (`context` as for
     /// [`Learned::position_density_in`]).
-    pub fn preferred_heading_in(&self, target: Pose2, p: Point2, context: &[f64]) -> Result<f64, AffordanceError> {
+    pub fn preferred_heading_in(
+        &self,
+        target: Pose2,
+        p: Point2,
+        context: &[f64],
+    ) -> Result<f64, AffordanceError> {
         let bad = |e: crate::learn::LearnError| AffordanceError::Learned(e.to_string());
         match self.frame()? {
             Frame::Target => {
@@ -149,6 +229,13 @@ impl Learned {
                 let c =
                     self.model.condition(&[0, 1, 2, 3, 4], &[target.x, target.y, target.heading, p.x, p.y]);
                 Ok(wrap_angle(c.map_err(bad)?.mean()[0]))
+            }
+            Frame::Polar => {
+                let l = target.to_local(p);
+                let r = l.norm();
+                let (c, s) = if r > 0.0 { (l.x / r, l.y / r) } else { (1.0, 0.0) };
+                let m = self.given(context)?.condition(&[0, 1, 2], &[r, c, s]).map_err(bad)?.mean();
+                Ok(wrap_angle(m[1].atan2(m[0]) + target.heading))
             }
         }
     }
@@ -206,12 +293,15 @@ impl Affordance for Learned {
     fn prepare<'a>(&'a self, ctx: &Context<'a>) -> Result<Box<dyn Evaluator + 'a>, AffordanceError> {
         let entity = ctx.target()?;
         let target = entity.pose;
-        let context = crate::learn::context_values(&self.context, ctx.space, target, entity.velocity);
-        let density = self.position_density_in(target, &context)?;
-        let d = densities(&density, ctx.space)?;
+        let context = crate::learn::context_values(&self.context, ctx.space, entity, ctx.state.time());
+        let d = self.scores(target, &context, ctx.space)?;
         let max = d.iter().copied().fold(0.0, f64::max);
         let inv = if max > 0.0 { 1.0 / max } else { 0.0 };
-        Ok(Box::new(Eval { values: d.iter().map(|v| (v * inv).clamp(0.0, 1.0) as f32).collect(), target, context }))
+        Ok(Box::new(Eval {
+            values: d.iter().map(|v| (v * inv).clamp(0.0, 1.0) as f32).collect(),
+            target,
+            context,
+        }))
     }
 }
 

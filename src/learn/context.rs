@@ -7,12 +7,14 @@
 //! function, [`ContextFeature::value`], for the demonstrations and for the query alike.
 
 use super::LearnError;
-use crate::geom::{Point2, Pose2};
 use crate::space::Space;
+use crate::state::Entity;
 use serde::{Deserialize, Serialize};
 
 /// How far [`ContextFeature::Clearance`] looks for a wall, metres: past it a place is open.
 pub const CLEARANCE_REACH: f64 = 2.0;
+/// How far [`ContextFeature::Width`] looks to each side, metres.
+pub const WIDTH_REACH: f64 = 3.0;
 
 /// A feature of the situation around the target.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -23,26 +25,62 @@ pub enum ContextFeature {
     /// The free space around the target: the distance from its position to the nearest wall
     /// cell or the map's edge, out to [`CLEARANCE_REACH`] (grids only: elsewhere the reach).
     Clearance,
+    /// The width of the way across the target's heading: how far the floor runs to its left
+    /// plus to its right, each out to [`WIDTH_REACH`] ([`GridSpace::way_across`]; grids only,
+    /// elsewhere twice the reach). A corridor's width in a corridor, a door's in a doorway.
+    ///
+    /// [`GridSpace::way_across`]: crate::space::GridSpace::way_across
+    Width,
+    /// How far the target is from where it was 2 s ago, in a straight line, m
+    /// ([`Entity::trail`]): a follower walks the leader's path, so this says where it is.
+    #[serde(rename = "trail_2s")]
+    Trail2,
+    /// The same 4 s back.
+    #[serde(rename = "trail_4s")]
+    Trail4,
+    /// The same 6 s back.
+    #[serde(rename = "trail_6s")]
+    Trail6,
 }
 
 impl ContextFeature {
     /// Every feature, in the order of their names in [`ContextFeature::NAMES`].
-    pub const ALL: [ContextFeature; 2] = [ContextFeature::Speed, ContextFeature::Clearance];
+    pub const ALL: [ContextFeature; 6] = [
+        ContextFeature::Speed,
+        ContextFeature::Clearance,
+        ContextFeature::Width,
+        ContextFeature::Trail2,
+        ContextFeature::Trail4,
+        ContextFeature::Trail6,
+    ];
     /// The names `--features` and the signature's RON use.
-    pub const NAMES: [&'static str; 2] = ["speed", "clearance"];
+    pub const NAMES: [&'static str; 6] = ["speed", "clearance", "width", "trail_2s", "trail_4s", "trail_6s"];
+    /// How far back the trail features look, seconds: the history a query needs.
+    pub const HORIZON: f64 = 6.0;
 
     /// The feature's name.
     pub fn name(self) -> &'static str {
         Self::NAMES[self as usize]
     }
 
-    /// The feature of a target at `pose` moving at `velocity`, in `space`.
-    pub fn value(self, space: &dyn Space, pose: Pose2, velocity: Point2) -> f64 {
+    /// The feature of `target` at time `now` (the state's clock), in `space`.
+    pub fn value(self, space: &dyn Space, target: &Entity, now: f64) -> f64 {
+        let pose = target.pose;
         match self {
-            ContextFeature::Speed => velocity.norm(),
+            ContextFeature::Speed => target.speed(),
+            ContextFeature::Trail2 => target.trail(now, 2.0),
+            ContextFeature::Trail4 => target.trail(now, 4.0),
+            ContextFeature::Trail6 => target.trail(now, 6.0),
             ContextFeature::Clearance => match space.as_grid() {
                 Some(g) => g.clearance(pose.position(), CLEARANCE_REACH),
                 None => CLEARANCE_REACH,
+            },
+            ContextFeature::Width => match space.as_grid() {
+                Some(g) => {
+                    let (left, right) = g.way_across(pose, WIDTH_REACH);
+                    left + right
+                }
+                None => 2.0 * WIDTH_REACH,
             },
         }
     }
@@ -67,50 +105,88 @@ impl ContextFeature {
     }
 }
 
-/// The features of `features` for one target, in order.
-pub fn context_values(features: &[ContextFeature], space: &dyn Space, pose: Pose2, velocity: Point2) -> Vec<f64> {
-    features.iter().map(|f| f.value(space, pose, velocity)).collect()
+/// The features of `features` for one target at time `now`, in order.
+pub fn context_values(features: &[ContextFeature], space: &dyn Space, target: &Entity, now: f64) -> Vec<f64> {
+    features.iter().map(|f| f.value(space, target, now)).collect()
 }
 
-/// Checks that no feature column of `x` (rows of `d` values whose first `features.len()` are the
-/// features) is constant: a feature with zero variance cannot be conditioned on.
-pub fn check_variance(x: &[f64], d: usize, features: &[ContextFeature]) -> Result<(), LearnError> {
-    for (j, f) in features.iter().enumerate() {
+/// The first feature of `features` whose column of `x` (rows of `d` values whose first
+/// `features.len()` are the features) is constant, with its position and value.
+pub fn constant_feature(x: &[f64], d: usize, features: &[ContextFeature]) -> Option<(usize, f64)> {
+    (0..features.len()).find_map(|j| {
         let mut col = x.chunks_exact(d).map(|r| r[j]);
-        let first = col.next();
-        if let Some(v0) = first
-            && col.all(|v| v == v0)
-        {
-            return Err(LearnError::BadModel(format!(
-                "context feature `{}` has zero variance in the training data (every value is {v0})",
-                f.name()
-            )));
-        }
+        let v0 = col.next()?;
+        col.all(|v| v == v0).then_some((j, v0))
+    })
+}
+
+/// Checks that no feature column of `x` (as for [`constant_feature`]) is constant: a feature
+/// with zero variance cannot be conditioned on.
+pub fn check_variance(x: &[f64], d: usize, features: &[ContextFeature]) -> Result<(), LearnError> {
+    match constant_feature(x, d, features) {
+        Some((j, v0)) => Err(LearnError::BadModel(zero_variance(features[j], v0))),
+        None => Ok(()),
     }
-    Ok(())
+}
+
+/// The message for a feature of zero variance.
+pub(crate) fn zero_variance(f: ContextFeature, value: f64) -> String {
+    format!("context feature `{}` has zero variance in the training data (every value is {value})", f.name())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::{Point2, Pose2};
     use crate::space::GridSpace;
+    use crate::state::EntityKind;
 
     #[test]
     fn features_are_read_from_the_state_and_the_map() {
-        let g = GridSpace::from_ascii(&["#########", "#.......#", "#########"], 0.5, Point2::default(), ".", "")
-            .unwrap();
-        let pose = Pose2::new(2.25, 0.75, 0.0);
-        let v = context_values(&ContextFeature::ALL, &g, pose, Point2::new(0.3, 0.4));
+        let g =
+            GridSpace::from_ascii(&["#########", "#.......#", "#########"], 0.5, Point2::default(), ".", "")
+                .unwrap();
+        let target = Entity {
+            history: vec![
+                (1.0, Point2::new(0.75, 0.75)),
+                (4.0, Point2::new(1.25, 0.75)),
+                (5.0, Point2::new(2.0, 0.75)),
+            ],
+            ..Entity::new("t", EntityKind::Robot, Pose2::new(2.25, 0.75, 0.0)).moving(Point2::new(0.3, 0.4))
+        };
+        let v = context_values(&ContextFeature::ALL, &g, &target, 6.0);
         assert!((v[0] - 0.5).abs() < 1e-12);
-        // The corridor is one cell (0.5 m) wide: the walls are 0.25 m away.
+        // The corridor is one cell (0.5 m) wide: the walls are 0.25 m away, and the way across
+        // it is the cell itself.
         assert!((v[1] - 0.25).abs() < 1e-9, "{}", v[1]);
+        assert!(v[2] < 0.5, "{}", v[2]);
+        // 2 s back is the entry at t = 4; 4 s back at t = 1; 6 s back is before the history,
+        // so its oldest entry.
+        assert!(
+            (v[3] - 1.0).abs() < 1e-12 && (v[4] - 1.5).abs() < 1e-12 && (v[5] - 1.5).abs() < 1e-12,
+            "{v:?}"
+        );
+        // Without a history, the trail is the speed times the time.
+        let bare = Entity { history: Vec::new(), ..target };
+        assert!((ContextFeature::Trail4.value(&g, &bare, 6.0) - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_signature_names_its_features_as_the_command_line_does() {
+        for f in ContextFeature::ALL {
+            assert_eq!(ron::to_string(&f).unwrap(), f.name());
+            assert_eq!(ron::from_str::<ContextFeature>(f.name()).unwrap(), f);
+        }
     }
 
     #[test]
     fn bad_lists_and_constant_features_are_refused() {
-        assert_eq!(ContextFeature::parse_list("speed, clearance").unwrap(), ContextFeature::ALL.to_vec());
-        let e = ContextFeature::parse_list("speed,width").unwrap_err().to_string();
-        assert!(e.contains("`width`") && e.contains("clearance"), "{e}");
+        assert_eq!(
+            ContextFeature::parse_list("speed, clearance,trail_4s").unwrap(),
+            vec![ContextFeature::Speed, ContextFeature::Clearance, ContextFeature::Trail4]
+        );
+        let e = ContextFeature::parse_list("speed,depth").unwrap_err().to_string();
+        assert!(e.contains("`depth`") && e.contains("trail_6s"), "{e}");
         assert!(ContextFeature::parse_list("speed,speed").is_err());
         let x = [0.5, 1.0, 2.0, 0.5, 1.5, 3.0];
         let e = check_variance(&x, 3, &[ContextFeature::Speed]).unwrap_err().to_string();

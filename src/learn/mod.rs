@@ -16,7 +16,7 @@
 //! | `gmr.rs` | conditioning a joint mixture on some of its dimensions |
 //! | `grid.rs` | a 2-D mixture's density over a regular grid, fast |
 //! | `pose.rs` | demonstrations as features: the target's frame or the paper's absolute poses |
-//! | `context.rs` | features of the situation a signature may condition on: speed, clearance |
+//! | `context.rs` | features of the situation a signature may condition on: speed, clearance, width |
 //! | `csv.rs` | reading demonstration CSV files |
 
 mod bic;
@@ -29,11 +29,13 @@ pub mod kmeans;
 mod pose;
 
 pub use bic::{Candidate, Selection, select_by_bic};
-pub use context::{CLEARANCE_REACH, ContextFeature, check_variance, context_values};
+pub use context::{
+    CLEARANCE_REACH, ContextFeature, WIDTH_REACH, check_variance, constant_feature, context_values,
+};
 pub use csv::{Table, read_csv, read_csv_str};
 pub use gmm::{FitOptions, FitReport, Gmm, GmmParams, Init};
 pub use grid::GridSpec;
-pub use pose::{DEMO_COLUMNS, Frame, PoseFeatures, demo_features, feature_names};
+pub use pose::{DEMO_COLUMNS, Frame, PoseFeatures, demo_context_features, demo_features, feature_names};
 
 /// Errors of the learning side.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -11,6 +11,10 @@
 //!   angles. The joint density must cover every target position it will be queried at, so BIC
 //!   keeps asking for more components as demonstrations cover more of the map, and a heading
 //!   near ±π is split into two far-apart clusters, which breaks the regression there.
+//! - [`Frame::Polar`] is the target frame in range and bearing, [r, cos β, sin β, cos α, sin α]:
+//!   the coordinates of the designed following signature. A follower who swings round the
+//!   target at one distance is one band of range, where in (x, y) it is an arc that ellipses
+//!   fit badly (their mean falls inside the arc, closer than the follower ever was).
 
 use crate::geom::{Pose2, wrap_angle};
 use serde::{Deserialize, Serialize};
@@ -24,6 +28,10 @@ pub fn feature_names(frame: Frame) -> Vec<String> {
     match frame {
         Frame::Target => ["x", "y", "cos_heading", "sin_heading"].iter().map(|s| s.to_string()).collect(),
         Frame::Absolute => DEMO_COLUMNS.iter().map(|s| s.to_string()).collect(),
+        Frame::Polar => ["range", "cos_bearing", "sin_bearing", "cos_heading", "sin_heading"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
     }
 }
 
@@ -37,6 +45,40 @@ pub fn demo_features(table: &super::Table, frame: Frame, file: &str) -> Result<V
         .collect())
 }
 
+/// The rows [c₁ … c_m, pose features] of a demonstration table for a signature with context:
+/// the columns named after `context` (as `stam simulate` writes them), then
+/// [`demo_features`]. A feature missing from the table, or constant in it, is an error naming
+/// `file` and the feature.
+pub fn demo_context_features(
+    table: &super::Table,
+    frame: Frame,
+    context: &[super::ContextFeature],
+    file: &str,
+) -> Result<Vec<f64>, super::LearnError> {
+    let pose = demo_features(table, frame, file)?;
+    if context.is_empty() {
+        return Ok(pose);
+    }
+    let names: Vec<String> = context.iter().map(|f| f.name().to_string()).collect();
+    let c = table.select(&names, file)?;
+    let d = context.len() + frame.dim();
+    let x: Vec<f64> = c
+        .values
+        .chunks_exact(context.len())
+        .zip(pose.chunks_exact(frame.dim()))
+        .flat_map(|(c, p)| c.iter().chain(p).copied())
+        .collect();
+    if let Some((j, v0)) = super::context::constant_feature(&x, d, context) {
+        return Err(super::LearnError::Csv {
+            file: file.into(),
+            line: 1,
+            column: 1 + table.columns.iter().position(|n| n == context[j].name()).unwrap_or(0),
+            message: super::context::zero_variance(context[j], v0),
+        });
+    }
+    Ok(x)
+}
+
 /// Which features to learn from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum Frame {
@@ -45,6 +87,12 @@ pub enum Frame {
     Target,
     /// The paper's [x_T, y_T, α_T, x_F, y_F, α_F].
     Absolute,
+    /// Follower relative to the target in range and bearing: [r, cos β, sin β, cos α, sin α],
+    /// r the distance to the target and β the bearing from its heading, as the designed
+    /// following signature (a distance band × a bearing sector) measures them. A component is
+    /// a band of ranges at a bearing, not an ellipse of positions, so a mixture over it keeps
+    /// the distance of a follower who swings round the target.
+    Polar,
 }
 
 /// Turning poses into feature rows and back.
@@ -60,10 +108,16 @@ impl PoseFeatures for Frame {
         match self {
             Frame::Target => 4,
             Frame::Absolute => 6,
+            Frame::Polar => 5,
         }
     }
     fn features(self, target: Pose2, follower: Pose2) -> Vec<f64> {
         match self {
+            Frame::Polar => {
+                let p = target.to_local(follower.position());
+                let (b, a) = (p.y.atan2(p.x), wrap_angle(follower.heading - target.heading));
+                vec![p.norm(), b.cos(), b.sin(), a.cos(), a.sin()]
+            }
             Frame::Target => {
                 let p = target.to_local(follower.position());
                 let a = wrap_angle(follower.heading - target.heading);

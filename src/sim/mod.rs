@@ -16,7 +16,7 @@ mod floor;
 mod target;
 mod unicycle;
 
-pub use expert::{Expert, ExpertStyle};
+pub use expert::{Expert, ExpertStyle, situational_spot};
 pub use floor::Floor;
 pub use target::Wanderer;
 pub use unicycle::Unicycle;
@@ -144,17 +144,46 @@ pub fn simulate(
     Ok(rows)
 }
 
-/// The demonstration as CSV text: `t` and [`DEMO_COLUMNS`](crate::learn::DEMO_COLUMNS).
-pub fn to_csv(rows: &[DemoRow]) -> String {
+/// The target of step `k` of a demonstration as s_E(t) knows it: an entity `"target"` with its
+/// pose, its velocity and the positions of the steps of the last `horizon` seconds (one step
+/// more, so that the step exactly `horizon` back is in it whatever the rounding of t).
+pub fn target_entity(rows: &[DemoRow], k: usize, horizon: f64) -> crate::state::Entity {
+    use crate::state::{Entity, EntityKind};
+    let r = rows[k];
+    let dt = if k > 0 { r.t - rows[k - 1].t } else { 0.0 };
+    let from = rows[..k].partition_point(|p| p.t < r.t - horizon - 1.5 * dt);
+    Entity {
+        history: rows[from..k].iter().map(|p| (p.t, p.target.position())).collect(),
+        ..Entity::new("target", EntityKind::Robot, r.target).moving(r.target_velocity)
+    }
+}
+
+/// The demonstration as CSV text: `t`, [`DEMO_COLUMNS`](crate::learn::DEMO_COLUMNS), then one
+/// column per context feature of the target on `space`
+/// ([`ContextFeature::NAMES`](crate::learn::ContextFeature::NAMES)), for `stam learn fit
+/// --features`.
+pub fn to_csv(rows: &[DemoRow], space: &dyn crate::space::Space) -> String {
+    use crate::learn::ContextFeature;
+    use std::fmt::Write;
     let mut s = String::from("t,");
     s += &crate::learn::DEMO_COLUMNS.join(",");
+    for name in ContextFeature::NAMES {
+        s.push(',');
+        s += name;
+    }
     s.push('\n');
-    for r in rows {
+    for (k, r) in rows.iter().enumerate() {
         let (a, b) = (r.target, r.follower);
-        s += &format!(
-            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6}\n",
+        let _ = write!(
+            s,
+            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6}",
             r.t, a.x, a.y, a.heading, b.x, b.y, b.heading
         );
+        let target = target_entity(rows, k, ContextFeature::HORIZON);
+        for v in crate::learn::context_values(&ContextFeature::ALL, space, &target, r.t) {
+            let _ = write!(s, ",{v:.6}");
+        }
+        s.push('\n');
     }
     s
 }
@@ -163,6 +192,7 @@ pub fn to_csv(rows: &[DemoRow]) -> String {
 mod tests {
     use super::*;
     use crate::learn::{FitOptions, Frame, PoseFeatures};
+    use std::f64::consts::PI;
 
     fn demo(seed: u64) -> (GridSpace, Vec<DemoRow>) {
         let scene = crate::scenes::apartment(0.1).unwrap();
@@ -173,11 +203,11 @@ mod tests {
 
     #[test]
     fn same_seed_same_demonstration() {
-        let (_, a) = demo(4);
+        let (g, a) = demo(4);
         let (_, b) = demo(4);
-        assert_eq!(to_csv(&a), to_csv(&b));
+        assert_eq!(to_csv(&a, &g), to_csv(&b, &g));
         let (_, c) = demo(5);
-        assert_ne!(to_csv(&a), to_csv(&c));
+        assert_ne!(to_csv(&a, &g), to_csv(&c, &g));
     }
 
     #[test]
@@ -200,36 +230,56 @@ mod tests {
         assert!(share > 0.6, "the expert keeps 1.0–2.6 m only {:.0} % of the time", 100.0 * share);
     }
 
-    /// The situational expert keeps closer where the target's place is narrow than where it is
-    /// open, and the paper's expert does not care.
     #[test]
-    fn the_situational_expert_keeps_closer_in_narrow_places() {
-        let scene = crate::scenes::apartment(0.1).unwrap();
-        let floor = Floor::new(scene.grid.clone(), SimConfig::default().radius);
-        let gap = |expert: ExpertStyle| {
-            let (mut narrow, mut open) = (Vec::new(), Vec::new());
-            for seed in 0..3 {
-                let cfg = SimConfig { steps: 1500, seed, expert, ..Default::default() };
-                let rows =
-                    simulate(&scene.grid, Pose2::new(3.0, 2.5, 0.0), Pose2::new(1.3, 2.5, 0.0), &cfg).unwrap();
-                for r in rows.iter().skip(50) {
-                    let o = Expert::openness(&floor, r.target.position());
-                    let d = r.target.position().dist(r.follower.position());
-                    if o < 0.3 {
-                        narrow.push(d);
-                    } else if o > 0.9 {
-                        open.push(d);
-                    }
+    fn the_situational_rule_is_close_behind_in_narrow_ways_and_far_aside_in_the_open() {
+        let cfg = SimConfig::default();
+        let (d, b) = situational_spot(1.2, 0.0, 1.0, &cfg);
+        assert!((d - 0.75 * cfg.d_min).abs() < 1e-12 && (b - PI).abs() < 1e-12, "{d} {b}");
+        let (d, b) = situational_spot(6.0, 0.5, -1.0, &cfg);
+        assert!((d - (cfg.d_max + 0.5)).abs() < 1e-12 && (b - (PI + 0.7)).abs() < 1e-12, "{d} {b}");
+        // Half way between narrow and open.
+        let (d, _) = situational_spot(2.8, 0.0, 1.0, &cfg);
+        assert!((d - 0.5 * (0.75 * cfg.d_min + cfg.d_max)).abs() < 1e-12, "{d}");
+    }
+
+    /// Behind a target walking straight at 0.6 m/s, the situational expert settles close in a
+    /// corridor and far in a hall, as its rule says; the paper's expert keeps the same band in
+    /// both.
+    #[test]
+    fn the_situational_rule_shows_in_what_the_expert_does() {
+        let way = |width: usize| {
+            let wall = "#".repeat(400);
+            let mut rows = vec![wall.clone()];
+            rows.extend((0..width).map(|_| format!("#{}#", ".".repeat(398))));
+            rows.push(wall);
+            let rows: Vec<&str> = rows.iter().map(String::as_str).collect();
+            GridSpace::from_ascii(&rows, 0.1, Point2::default(), ".", "").unwrap()
+        };
+        let settled = |grid: &GridSpace, expert: ExpertStyle| {
+            let cfg = SimConfig { expert, lag_rate: 0.0, seed: 3, ..Default::default() };
+            let floor = Floor::new(grid.clone(), cfg.radius);
+            let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+            let y = 0.05 * grid.height() as f64;
+            let mut e = Expert::new(Unicycle::new(Pose2::new(1.0, y, 0.0)), &cfg, &mut rng);
+            let mut ranges = Vec::new();
+            for k in 0..600 {
+                let target = Pose2::new(2.5 + 0.06 * k as f64, y, 0.0);
+                e.step(&floor, target, &cfg, &mut rng);
+                if k >= 300 {
+                    ranges.push(target.position().dist(e.body.pose.position()));
                 }
             }
-            assert!(narrow.len() > 100 && open.len() > 100, "{} narrow, {} open", narrow.len(), open.len());
-            let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-            eprintln!("{expert:?}: narrow {:.2} ({}) open {:.2} ({})", mean(&narrow), narrow.len(), mean(&open), open.len());
-            mean(&open) - mean(&narrow)
+            ranges.iter().sum::<f64>() / ranges.len() as f64
         };
-        let (situational, paper) = (gap(ExpertStyle::Situational), gap(ExpertStyle::Paper));
-        assert!(situational > 0.25, "open minus narrow: {situational:.2} m");
-        assert!(situational > paper + 0.15, "situational {situational:.2} m, paper {paper:.2} m");
+        let (corridor, hall) = (way(12), way(80));
+        let (narrow, open) =
+            (settled(&corridor, ExpertStyle::Situational), settled(&hall, ExpertStyle::Situational));
+        // Rule plus what 0.4 s of reaction delay adds at 0.6 m/s.
+        let want = |w: f64| situational_spot(w, 0.6, 1.0, &SimConfig::default()).0 + 0.4 * 0.6;
+        assert!((narrow - want(1.2)).abs() < 0.3, "corridor: {narrow:.2} m, the rule {:.2} m", want(1.2));
+        assert!((open - want(6.0)).abs() < 0.4, "hall: {open:.2} m, the rule {:.2} m", want(6.0));
+        let paper = (settled(&corridor, ExpertStyle::Paper), settled(&hall, ExpertStyle::Paper));
+        assert!((paper.0 - paper.1).abs() < 0.3, "paper's expert: {paper:?}");
     }
 
     #[test]

@@ -411,6 +411,32 @@ impl GridSpace {
         best
     }
 
+    /// How far the floor runs from `p` along the unit direction `dir` before the first
+    /// untraversable cell or the map's edge, looked for out to `reach` metres (sampled every
+    /// half cell); 0 when `p` itself is not on free floor.
+    pub fn free_run(&self, p: Point2, dir: Point2, reach: f64) -> f64 {
+        let step = 0.5 * self.resolution;
+        let steps = (reach / step).ceil() as usize;
+        for k in 0..=steps {
+            let s = (k as f64 * step).min(reach);
+            let q = Point2::new(p.x + s * dir.x, p.y + s * dir.y);
+            if !self.locate(q).is_some_and(|a| self.passable(a)) {
+                return (s - step).max(0.0);
+            }
+        }
+        reach
+    }
+
+    /// The width of the free way across `pose`'s heading: how far the floor runs to its left
+    /// plus how far to its right ([`GridSpace::free_run`], each out to `reach`), as
+    /// `(left, right)`. A corridor walked along gives its width, a doorway walked through the
+    /// door's, an open room `2·reach`.
+    pub fn way_across(&self, pose: crate::geom::Pose2, reach: f64) -> (f64, f64) {
+        let (s, c) = pose.heading.sin_cos();
+        let p = pose.position();
+        (self.free_run(p, Point2::new(-s, c), reach), self.free_run(p, Point2::new(s, -c), reach))
+    }
+
     /// [`GridSpace::squared_distance_transform`] in whole cells², without the copy to `f64`:
     /// [`super::edt::NONE`] where the map has no obstacle.
     pub fn squared_distance_transform_u32(&self) -> Vec<u32> {

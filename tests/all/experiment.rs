@@ -43,12 +43,89 @@ fn simulated_demonstrations_are_learnable() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `stam simulate` writes the target's context features beside the poses, `stam learn fit
+/// --features` fits a signature over them and names them in the library's RON, and a bad
+/// name, a missing column or a constant feature exits 2 naming the file and the feature.
+#[test]
+fn context_features_are_fitted_by_name_and_bad_ones_are_refused() {
+    let dir = scratch("features");
+    let csv = dir.join("demo.csv");
+    let csv_s = csv.display().to_string();
+    let out = stam(&[
+        "simulate",
+        "worlds/apartment.ron",
+        "--steps",
+        "800",
+        "--seed",
+        "2",
+        "--expert",
+        "situational",
+        "--out",
+        &csv_s,
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).expect("csv written");
+    let header = text.lines().next().unwrap_or_default();
+    assert!(header.ends_with(",speed,clearance,width,trail_2s,trail_4s,trail_6s"), "{header}");
+    let lib = dir.join("lib.ron");
+    let lib_s = lib.display().to_string();
+    let fit = |data: &str, features: &str, frame: &str| {
+        stam(&[
+            "learn",
+            "fit",
+            data,
+            "--frame",
+            frame,
+            "--features",
+            features,
+            "--k-max",
+            "2",
+            "--n-init",
+            "1",
+            "--out",
+            &lib_s,
+        ])
+    };
+    let out = fit(&csv_s, "speed,trail_4s", "polar");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let ron: String = std::fs::read_to_string(&lib).expect("library written").split_whitespace().collect();
+    assert!(ron.contains("frame:Some(Polar)") && ron.contains("context:[speed,trail_4s"), "{ron}");
+    // A CSV without the column, and one where the feature never changes.
+    let without = dir.join("poses.csv");
+    let cut: String =
+        text.lines().map(|l| l.split(',').take(7).collect::<Vec<_>>().join(",") + "\n").collect();
+    std::fs::write(&without, cut).expect("write");
+    let constant = dir.join("constant.csv");
+    let mut lines = text.lines();
+    let mut flat = format!(
+        "{},speed\n",
+        lines.next().unwrap_or_default().split(',').take(7).collect::<Vec<_>>().join(",")
+    );
+    for l in lines {
+        flat += &format!("{},0.5\n", l.split(',').take(7).collect::<Vec<_>>().join(","));
+    }
+    std::fs::write(&constant, flat).expect("write");
+    let (without_s, constant_s) = (without.display().to_string(), constant.display().to_string());
+    for (data, features, frame, says) in [
+        (&csv_s, "speed,depth", "polar", vec!["`depth`", "trail_6s"]),
+        (&without_s, "speed", "polar", vec!["poses.csv", "'speed'"]),
+        (&constant_s, "speed", "target", vec!["constant.csv", "`speed`", "zero variance"]),
+        (&csv_s, "speed", "absolute", vec!["--frame target or --frame polar"]),
+    ] {
+        let out = fit(data, features, frame);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{features} on {data}: {err}");
+        assert!(says.iter().all(|s| err.contains(s)) && !err.contains("panicked"), "{err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn the_small_experiment_writes_its_table_figures_and_data() {
     let dir = scratch("small");
     let d = dir.display().to_string();
     let args =
-        ["experiment", "following", "--runs", "2", "--demos", "2", "--steps", "600", "--max-test", "60"];
+        ["experiment", "following", "--runs", "2", "--demos", "2", "--steps", "700", "--max-test", "60"];
     let out = stam(&[&args[..], &["--json", "--out", &d]].concat());
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
@@ -67,7 +144,14 @@ fn the_small_experiment_writes_its_table_figures_and_data() {
             b["methods"].as_array().expect("methods").iter().filter_map(|m| m["method"].as_str()).collect();
         assert_eq!(
             methods,
-            ["constant", "oracle_constant", "designed", "learned_target", "learned_absolute"]
+            [
+                "constant",
+                "oracle_constant",
+                "designed",
+                "learned_target",
+                "learned_context",
+                "learned_absolute"
+            ]
         );
     }
     for f in ["fig3-density.png", "fig4-errors.png", "results.json", "demo-1.csv", "demo-2.csv"] {
@@ -100,7 +184,7 @@ fn several_seeds_are_summarised() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
     assert_eq!(v["seeds"]["count"], 3);
     let methods = v["seeds"]["methods"].as_array().expect("methods");
-    assert_eq!(methods.len(), 5);
+    assert_eq!(methods.len(), 6);
     for m in methods {
         let means = m["distance_error_mean"].as_array().expect("means");
         assert_eq!(means.len(), 2);
@@ -126,6 +210,9 @@ fn bad_experiment_arguments_exit_2() {
         (&["--steps", "50"][..], "too few"),
         (&["--block-seconds=-1"][..], "block_seconds"),
         (&["--seeds", "0"][..], "--seeds"),
+        (&["--features", "speed,depth"][..], "`depth`"),
+        (&["--features", ""][..], "at least one context feature"),
+        (&["--expert", "lazy"][..], "lazy"),
     ] {
         let out = stam(&[&["experiment", "following"][..], args].concat());
         let err = String::from_utf8_lossy(&out.stderr);

@@ -55,6 +55,10 @@ pub struct FollowingArgs {
     /// open, farther when the target stops).
     #[arg(long, value_enum, default_value_t = ExpertArg::Paper)]
     expert: ExpertArg,
+    /// Context features of `learned_context`, comma-separated (speed, clearance, width,
+    /// trail_2s, trail_4s, trail_6s).
+    #[arg(long, default_value = "speed,clearance,width,trail_2s,trail_4s,trail_6s")]
+    features: String,
     /// λ of the gain map m = λ(1 − cost) + (1 − λ)·A_E.
     #[arg(long, default_value_t = 0.3)]
     lambda: f64,
@@ -113,6 +117,8 @@ fn following(a: FollowingArgs) -> Result<ExitCode> {
     setup.sim.d_max = a.d_max;
     setup.sim.radius = radius;
     setup.sim.expert = a.expert.into();
+    setup.features =
+        stam::learn::ContextFeature::parse_list(&a.features).map_err(|e| bad(format!("--features: {e}")))?;
     setup.lambda = a.lambda;
     setup.max_test = a.max_test;
     setup.block_seconds = a.block_seconds;
@@ -161,7 +167,7 @@ fn following(a: FollowingArgs) -> Result<ExitCode> {
     if let Some(dir) = &a.out {
         for (i, d) in demos.iter().enumerate() {
             let p = dir.join(format!("demo-{}.csv", i + 1));
-            stam::formats::write_atomically(&p, stam::sim::to_csv(d).as_bytes())
+            stam::formats::write_atomically(&p, stam::sim::to_csv(d, &fw.grid).as_bytes())
                 .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
         }
         let p = dir.join("results.json");
@@ -214,7 +220,7 @@ fn to_json(world: &Path, s: &FollowingSetup, r: &Report, seconds: f64) -> serde_
         "units": { "distance": "m", "orientation": "rad" },
         "setup": {
             "demos": s.demos, "runs": s.runs, "seed": s.seed, "steps_per_demo": s.sim.steps,
-            "dt": s.sim.dt, "expert": s.sim.expert, "warmup_s": s.warmup, "d_min": s.sim.d_min, "d_max": s.sim.d_max,
+            "dt": s.sim.dt, "expert": s.sim.expert, "features": s.features.iter().map(|f| f.name()).collect::<Vec<_>>(), "warmup_s": s.warmup, "d_min": s.sim.d_min, "d_max": s.sim.d_max,
             "train_fraction": s.train_fraction, "max_test": s.max_test,
             "split": match s.block_seconds { None => "samples".to_string(), Some(b) => format!("blocks of {b} s") },
             "test": if s.held_out { format!("held-out demonstration {}", s.demos + 1) } else { "the rest of the split".to_string() }, "lambda": s.lambda,

@@ -16,10 +16,15 @@ pub enum LearnCommand {
         #[arg(long, value_delimiter = ',')]
         columns: Option<Vec<String>>,
         /// Learn a pose signature from demonstration columns (target_x, …, follower_heading):
-        /// `target` (the follower in the target's frame) or `absolute` (the paper's six raw
-        /// values).
+        /// `target` (the follower in the target's frame), `polar` (the same in range and
+        /// bearing) or `absolute` (the paper's six raw values).
         #[arg(long, value_parser = parse_frame)]
         frame: Option<stam::learn::Frame>,
+        /// Context features the signature conditions on, comma-separated (speed, clearance,
+        /// width): columns of the CSV as `stam simulate` writes them, fitted before the pose
+        /// and given by the situation at query time. With --frame target or polar.
+        #[arg(long)]
+        features: Option<String>,
         /// Largest number of components.
         #[arg(long, default_value_t = 8)]
         k_max: usize,
@@ -66,21 +71,52 @@ fn parse_frame(s: &str) -> Result<stam::learn::Frame, String> {
     match s {
         "target" => Ok(stam::learn::Frame::Target),
         "absolute" => Ok(stam::learn::Frame::Absolute),
-        other => Err(format!("expected 'target' or 'absolute', got '{other}'")),
+        "polar" => Ok(stam::learn::Frame::Polar),
+        other => Err(format!("expected 'target', 'polar' or 'absolute', got '{other}'")),
     }
 }
 
 pub fn learn(command: LearnCommand) -> Result<ExitCode> {
     use stam::affordance::Learned;
-    use stam::learn::{FitOptions, demo_features, feature_names, read_csv, select_by_bic};
+    use stam::learn::{
+        ContextFeature, FitOptions, demo_context_features, feature_names, read_csv, select_by_bic,
+    };
     use stam::library::{Library, Signature};
     match command {
-        LearnCommand::Fit { data, columns, frame, k_max, n_init, seed, tol, reg_covar, out, name, json } => {
+        LearnCommand::Fit {
+            data,
+            columns,
+            frame,
+            features,
+            k_max,
+            n_init,
+            seed,
+            tol,
+            reg_covar,
+            out,
+            name,
+            json,
+        } => {
             let file = data.display().to_string();
+            let context = match &features {
+                Some(list) => {
+                    ContextFeature::parse_list(list).map_err(|e| bad(format!("--features: {e}")))?
+                }
+                None => Vec::new(),
+            };
+            if !context.is_empty()
+                && !matches!(frame, Some(stam::learn::Frame::Target | stam::learn::Frame::Polar))
+            {
+                return Err(bad("--features needs --frame target or --frame polar"));
+            }
             let table = read_csv(&data).map_err(bad)?;
             let (x, names) = match (frame, columns) {
                 (Some(_), Some(_)) => return Err(bad("--frame and --columns do not go together")),
-                (Some(f), None) => (demo_features(&table, f, &file).map_err(bad)?, feature_names(f)),
+                (Some(f), None) => {
+                    let mut names: Vec<String> = context.iter().map(|c| c.name().to_string()).collect();
+                    names.extend(feature_names(f));
+                    (demo_context_features(&table, f, &context, &file).map_err(bad)?, names)
+                }
                 (None, Some(c)) => (table.select(&c, &file).map_err(bad)?.values, c),
                 (None, None) => (table.values.clone(), table.columns.clone()),
             };
@@ -127,7 +163,10 @@ pub fn learn(command: LearnCommand) -> Result<ExitCode> {
             if let Some(path) = out {
                 let mut lib =
                     if path.exists() { Library::load(&path).map_err(bad)? } else { Library::default() };
-                lib.insert(name, Signature::Learned(Learned { frame, columns: names, model: sel.model, context: Vec::new() }));
+                lib.insert(
+                    name,
+                    Signature::Learned(Learned { frame, columns: names, model: sel.model, context }),
+                );
                 lib.save(&path)?;
                 if !json {
                     say!("wrote {}", path.display())?;

@@ -96,7 +96,12 @@ enum Command {
         /// Farthest following distance, metres.
         #[arg(long, default_value_t = 2.0)]
         d_max: f64,
-        /// The CSV to write (t, target pose, follower pose), replaced atomically.
+        /// The simulated expert: `paper` or `situational` (see `stam experiment following
+        /// --help`).
+        #[arg(long, value_enum, default_value_t = experiment::ExpertArg::Paper)]
+        expert: experiment::ExpertArg,
+        /// The CSV to write (t, target pose, follower pose, the target's context features),
+        /// replaced atomically.
         #[arg(long)]
         out: PathBuf,
     },
@@ -294,12 +299,20 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::Compare { world, out, time, json } => {
             run_world(&world, out.as_deref(), time, None, json, true)
         }
-        Command::Simulate { world, steps, seed, d_min, d_max, out } => {
+        Command::Simulate { world, steps, seed, d_min, d_max, expert, out } => {
             let w = stam::world::load(&world).map_err(bad_at)?;
             let (fw, radius) = stam::experiment::FollowingWorld::from_world(&w).map_err(bad)?;
-            let cfg = stam::sim::SimConfig { steps, seed, d_min, d_max, radius, ..Default::default() };
+            let cfg = stam::sim::SimConfig {
+                steps,
+                seed,
+                d_min,
+                d_max,
+                radius,
+                expert: expert.into(),
+                ..Default::default()
+            };
             let rows = stam::sim::simulate(&fw.grid, fw.target, fw.follower, &cfg).map_err(bad)?;
-            stam::formats::write_atomically(&out, stam::sim::to_csv(&rows).as_bytes())
+            stam::formats::write_atomically(&out, stam::sim::to_csv(&rows, &fw.grid).as_bytes())
                 .map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
             let mean_d = rows.iter().map(|r| r.target.position().dist(r.follower.position())).sum::<f64>()
                 / rows.len() as f64;
