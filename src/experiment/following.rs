@@ -135,7 +135,7 @@ impl Method {
         match self {
             Method::Designed => "designed (band × behind)",
             Method::LearnedTarget => "learned, target frame",
-            Method::LearnedContext => "learned, target frame + context",
+            Method::LearnedContext => "learned, polar frame + context",
             Method::LearnedAbsolute => "learned, absolute (paper)",
             Method::Constant => "constant (training median)",
             Method::OracleConstant => "oracle constant (test set's)",

@@ -283,7 +283,9 @@ impl Timeline {
         })
     }
 
-    /// s_E(t) with τ(t): the entities present at t and the tasks active at t whose target is
+    /// s_E(t) with τ(t): the entities present at t (an entity on a track with its positions of
+    /// the last [`ContextFeature::HORIZON`](crate::learn::ContextFeature::HORIZON) seconds,
+    /// every 0.5 s, as its [`Entity::history`](crate::state::Entity::history)) and the tasks active at t whose target is
     /// present.
     pub fn at(&self, t: f64) -> Result<WorldState, TimelineError> {
         let mut entities = Vec::with_capacity(self.actors.len());
@@ -295,6 +297,7 @@ impl Timeline {
                         let mut e = a.entity.clone();
                         e.pose = pose;
                         e.velocity = velocity;
+                        e.history = track_history(track, t);
                         entities.push(e);
                     }
                 }
@@ -308,6 +311,21 @@ impl Timeline {
             .collect();
         Ok(WorldState::new(t, entities, tasks)?)
     }
+}
+
+/// Where an entity on `track` was over the last [`ContextFeature::HORIZON`] seconds before `t`,
+/// every 0.5 s, oldest first (the times it was absent left out).
+///
+/// [`ContextFeature::HORIZON`]: crate::learn::ContextFeature::HORIZON
+fn track_history(track: &Track, t: f64) -> Vec<(f64, Point2)> {
+    let steps = (crate::learn::ContextFeature::HORIZON / 0.5).round() as usize;
+    (1..=steps)
+        .rev()
+        .filter_map(|k| {
+            let then = t - 0.5 * k as f64;
+            track.at(then).map(|(p, _)| (then, p.position()))
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -382,6 +400,11 @@ mod tests {
         assert!(s.tasks().is_empty());
         let s = tl.at(15.0).unwrap();
         assert_eq!(s.entity("bob").map(|e| (e.pose.x, e.velocity.x)), Some((5.0, 1.0)));
+        // Its recent positions come from the track: 4 s back it was 4 m behind, and 6 s back
+        // it had not come yet (the oldest known position is at 10 s).
+        let bob = s.entity("bob").unwrap();
+        assert_eq!(bob.history.first().map(|h| h.0), Some(10.0));
+        assert!((bob.trail(15.0, 4.0) - 4.0).abs() < 1e-9 && (bob.trail(15.0, 6.0) - 5.0).abs() < 1e-9);
         assert_eq!(s.tasks(), &[Task::new(TaskKind::Follow, "bob")]);
         let s = tl.at(70.0).unwrap();
         assert_eq!(s.tasks(), &[Task::new(TaskKind::Approach, "alice")]);
