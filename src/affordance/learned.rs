@@ -14,10 +14,14 @@
 //! between cell centres and no area comes near it. The whole map is computed when the
 //! affordance is prepared (row by row on a grid, area by area elsewhere).
 //!
-//! - **With context** ([`Learned::context`], target frame only): the model is
-//!   p(c₁ … c_m, x, y, cos α, sin α), the context features of the situation first
+//! - **Polar frame** ([`Frame::Polar`]): the (r, cos β, sin β) marginal is evaluated at each
+//!   area's range and bearing from the target and divided by r, the area element of r dr dβ,
+//!   so that it is a density over positions. On a grid each component is widened by a cell's
+//!   extent first, and areas past every component's mean range + 6 σ score 0.
+//! - **With context** ([`Learned::context`], target or polar frame): the model is
+//!   p(c₁ … c_m, pose features), the context features of the situation first
 //!   ([`ContextFeature`]); GMR conditions it on the features of s_E(t) and E at the target, and
-//!   the rest is the target-frame case.
+//!   the rest is the case without context.
 //!
 //! [`Learned::preferred_heading`] gives the heading to hold at a point: the conditional mean of
 //! the heading given the target's pose and the position.
@@ -40,7 +44,7 @@ pub struct Learned {
     /// The mixture θ = ⟨π_i, μ_i, Σ_i⟩.
     pub model: Gmm,
     /// Context features the model's first dimensions hold, conditioned on at query time
-    /// (target frame only); empty: none.
+    /// (target or polar frame); empty: none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub context: Vec<ContextFeature>,
 }
@@ -311,6 +315,7 @@ mod tests {
     use super::super::{Context, evaluate};
     use super::*;
     use crate::learn::{FitOptions, PoseFeatures};
+    use crate::state::{Entity, EntityKind, WorldState};
 
     /// Demonstrations: the follower 1.5 m behind the target, facing it, with some spread.
     fn learned(frame: Frame) -> Learned {
@@ -348,6 +353,44 @@ mod tests {
         }
         let h = l.preferred_heading(s.entity("alice").unwrap().pose, best).unwrap();
         assert!(h.abs() < 0.2, "heading {h}");
+    }
+
+    /// A polar signature with the target's speed as context, from demonstrations where the
+    /// follower keeps 1 m behind a standing target and 3 m behind a walking one: conditioned on
+    /// the speed at query time, its best area is at the distance of that situation.
+    #[test]
+    fn a_polar_signature_with_context_follows_the_situation() {
+        let frame = Frame::Polar;
+        let mut rows = Vec::new();
+        for i in 0..600 {
+            let t = i as f64;
+            let speed = if i % 2 == 0 { 0.0 } else { 1.0 };
+            let target = Pose2::new((t * 0.37).sin() * 3.0, (t * 0.21).cos() * 3.0, (t * 0.13).sin() * 2.5);
+            let r = 1.0 + 2.0 * speed + 0.1 * (t * 1.7).sin();
+            let b = std::f64::consts::PI + 0.2 * (t * 2.3).cos();
+            let p = target.to_world(Point2::new(r * b.cos(), r * b.sin()));
+            let follower = Pose2::new(p.x, p.y, target.heading + 0.1 * (t * 0.9).sin());
+            rows.push(speed + 0.01 * (t * 0.7).sin());
+            rows.extend(frame.features(target, follower));
+        }
+        let (model, _) = Gmm::fit(&rows, 1 + frame.dim(), &FitOptions::new(2)).unwrap();
+        let columns = (0..=frame.dim()).map(|i| format!("f{i}")).collect();
+        let l = Learned { frame: Some(frame), columns, model, context: vec![ContextFeature::Speed] };
+        let g = open_grid();
+        let (_, task) = alice();
+        for (speed, want) in [(0.0, 1.0), (1.0, 3.0)] {
+            let alice =
+                Entity::new("alice", EntityKind::Person, Pose2::default()).moving(Point2::new(speed, 0.0));
+            let state = WorldState::new(0.0, vec![alice], vec![task.clone()]).unwrap();
+            let m = evaluate(&l, &Context { space: &g, state: &state, task: &task }).unwrap();
+            let best = g.centre(m.argmax().unwrap());
+            assert!((best.x + want).abs() < 0.3 && best.y.abs() < 0.3, "speed {speed}: best at {best:?}");
+            let h = l.preferred_heading_in(Pose2::default(), best, &[speed]).unwrap();
+            assert!(h.abs() < 0.2, "heading {h}");
+        }
+        // A polar model has no Gaussian over positions to hand out.
+        assert!(l.position_density_in(Pose2::default(), &[0.0]).is_err());
+        assert!(l.position_density_in(Pose2::default(), &[]).is_err());
     }
 
     #[test]
