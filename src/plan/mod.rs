@@ -628,6 +628,13 @@ mod tests {
         }
     }
 
+    /// A `side` × `side` grid of 0.5 m cells from random bytes: a cell under 2 is a wall.
+    fn walled(cells: &[u8], side: usize) -> GridSpace {
+        use crate::space::Occupancy;
+        let occ = cells.iter().map(|&c| if c < 2 { Occupancy::Occupied } else { Occupancy::Free }).collect();
+        GridSpace::new(side, side, 0.5, Point2::default(), occ, Default::default()).unwrap()
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
         #[test]
@@ -636,8 +643,7 @@ mod tests {
             gains in proptest::collection::vec(0.0f32..=1.0, 144),
             s in 0usize..144, t in 0usize..144, w in 0.0f64..10.0,
         ) {
-            let occ = cells.iter().map(|&c| if c < 2 { crate::space::Occupancy::Occupied } else { crate::space::Occupancy::Free }).collect();
-            let g = GridSpace::new(12, 12, 0.5, Point2::default(), occ, Default::default()).unwrap();
+            let g = walled(&cells, 12);
             let blocked: Vec<bool> = cells.iter().map(|&c| c == 2).collect();
             let req = PlanRequest { start: s, goal: t, gain: Some(&gains), blocked: Some(&blocked), gain_weight: w, gain_bound: None };
             if let Some(path) = AStar::new().plan(&g, &req).unwrap() {
@@ -660,8 +666,7 @@ mod tests {
             s in 0usize..400, t in 0usize..400, w in 0.0f64..6.0,
             cx in 0.0f64..10.0, cy in 0.0f64..10.0, r in 0.0f64..4.0, lambda in 0.0f32..=1.0,
         ) {
-            let occ = cells.iter().map(|&c| if c < 2 { crate::space::Occupancy::Occupied } else { crate::space::Occupancy::Free }).collect();
-            let g = GridSpace::new(20, 20, 0.5, Point2::default(), occ, Default::default()).unwrap();
+            let g = walled(&cells, 20);
             let c = Point2::new(cx, cy);
             // Any gain inside the disc, at most λ outside it, as a region of interest gives.
             let gains: Vec<f32> = (0..400).map(|a| if g.centre(a).dist(c) <= r { inside[a] } else { inside[a] * lambda }).collect();
