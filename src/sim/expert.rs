@@ -126,13 +126,6 @@ impl Expert {
         }
     }
 
-    /// How open the way of a target at `pose` is: 0 in a corridor or doorway, 1 in a room (see
-    /// [`ExpertStyle::Situational`]).
-    pub fn openness(floor: &Floor, pose: Pose2) -> f64 {
-        let (left, right) = floor.grid().way_across(pose, crate::learn::WIDTH_REACH);
-        openness(left + right)
-    }
-
     /// The situational style's (distance, bearing) for a target seen at `perceived`, moving
     /// at `speed`: [`situational_spot`] with the expert's side and drift.
     fn situational(

@@ -279,6 +279,15 @@ mod tests {
         assert!((narrow - want(1.2)).abs() < 0.3, "corridor: {narrow:.2} m, the rule {:.2} m", want(1.2));
         assert!((open - want(6.0)).abs() < 0.4, "hall: {open:.2} m, the rule {:.2} m", want(6.0));
         let paper = (settled(&corridor, ExpertStyle::Paper), settled(&hall, ExpertStyle::Paper));
+        // `cargo test --lib the_situational_rule_shows -- --nocapture` prints what
+        // docs/experiments.md quotes.
+        eprintln!(
+            "situational: corridor {narrow:.2} m (rule {:.2}), hall {open:.2} m (rule {:.2}); paper: {:.2} / {:.2} m",
+            want(1.2),
+            want(6.0),
+            paper.0,
+            paper.1
+        );
         assert!((paper.0 - paper.1).abs() < 0.3, "paper's expert: {paper:?}");
     }
 
