@@ -16,7 +16,7 @@
 //! in every colour type (grey, grey + alpha, RGB, RGBA, palette; 8 or 16 bits), BMP and JPEG
 //! through the `image` crate. Colour channels are averaged to grey, and in `trinary` mode the
 //! alpha joins the mean, as map_io does. The origin's yaw rotates the grid's frame about the
-//! origin ([`GridSpace::with_yaw`]); [`write`] writes it back.
+//! origin ([`GridSpace::with_yaw`]); [`write()`] writes it back.
 
 use super::{FormatError, from_yaml, write_atomically};
 use crate::geom::Point2;

@@ -3,7 +3,7 @@
 //! Bayesian Information Criterion").
 
 use super::LearnError;
-use super::gmm::{FitOptions, FitReport, Gmm, check_data};
+use super::gmm::{Columns, FitOptions, FitReport, Gmm, check_data};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -53,6 +53,7 @@ pub fn select_by_bic(x: &[f64], d: usize, k_max: usize, base: &FitOptions) -> Re
         return Err(LearnError::TooFewSamples { n, k: k_max });
     }
     let starts = if base.warm_start.is_some() { 1 } else { base.n_init.max(1) };
+    let cols = Columns::new(x, d);
     let jobs: Vec<(usize, usize)> = (1..=k_max).flat_map(|k| (0..starts).map(move |s| (k, s))).collect();
     let fits: Vec<Result<(usize, Gmm, FitReport), LearnError>> = jobs
         .par_iter()
@@ -64,7 +65,7 @@ pub fn select_by_bic(x: &[f64], d: usize, k_max: usize, base: &FitOptions) -> Re
                 warm_start: base.warm_start.clone().filter(|w| w.k() == k),
                 ..base.clone()
             };
-            Gmm::fit(x, d, &opts).map(|(g, r)| (k, g, r))
+            Gmm::fit_columns(x, &cols, &opts).map(|(g, r)| (k, g, r))
         })
         .collect();
     let mut best: Vec<Option<(Gmm, FitReport)>> = vec![None; k_max + 1];
@@ -78,7 +79,7 @@ pub fn select_by_bic(x: &[f64], d: usize, k_max: usize, base: &FitOptions) -> Re
     for k in (1..k_max).rev() {
         let Some(merged) = best[k + 1].as_ref().and_then(|(g, _)| merge_closest(g)) else { continue };
         let opts = FitOptions { k, n_init: 1, warm_start: Some(merged), ..base.clone() };
-        let (g, r) = Gmm::fit(x, d, &opts)?;
+        let (g, r) = Gmm::fit_columns(x, &cols, &opts)?;
         if best[k].as_ref().is_none_or(|b| r.lower_bound > b.1.lower_bound) {
             best[k] = Some((g, r));
         }
@@ -87,14 +88,10 @@ pub fn select_by_bic(x: &[f64], d: usize, k_max: usize, base: &FitOptions) -> Re
     let mut chosen: Option<(f64, usize, Gmm)> = None;
     for (k, b) in best.into_iter().enumerate().skip(1) {
         let Some((g, r)) = b else { continue };
-        let c = Candidate {
-            k,
-            bic: g.bic(x)?,
-            aic: g.aic(x)?,
-            mean_log_likelihood: g.score(x)?,
-            iterations: r.iterations,
-            converged: r.converged,
-        };
+        let mean_log_likelihood = g.mean_log_likelihood(&cols);
+        let (bic, aic) = g.criteria(mean_log_likelihood, n);
+        let c =
+            Candidate { k, bic, aic, mean_log_likelihood, iterations: r.iterations, converged: r.converged };
         if chosen.as_ref().is_none_or(|(b, _, _)| c.bic < *b) {
             chosen = Some((c.bic, k, g));
         }

@@ -6,6 +6,10 @@
 //! `GaussianMixture`: k-means labels give the first responsibilities, the M-step adds
 //! `reg_covar` to every covariance's diagonal and 10·ε to every component's weight, and EM stops
 //! when the mean log-likelihood per sample changes by less than `tol`.
+//!
+//! The E- and M-steps run on the samples by columns, in AVX2 where the CPU has it (chosen at run
+//! time). Every sum keeps one order on every instruction set, so a seed gives the same mixture,
+//! bit for bit, whichever version runs.
 
 use super::LearnError;
 use super::kmeans::kmeans_labels;
@@ -294,8 +298,21 @@ impl Gmm {
 
     /// Mean ln p(x) per sample (scikit-learn's `score`).
     pub fn score(&self, x: &[f64]) -> Result<f64, LearnError> {
-        let s = self.score_samples(x)?;
-        Ok(s.iter().sum::<f64>() / s.len().max(1) as f64)
+        self.check_data(x)?;
+        Ok(self.mean_log_likelihood(&Columns::new(x, self.d)))
+    }
+
+    /// Mean ln p(x) per sample of data by columns: the E-step's sums, so the same value, bit
+    /// for bit, as [`Gmm::score_samples`] averaged in sample order.
+    pub(crate) fn mean_log_likelihood(&self, cols: &Columns) -> f64 {
+        let mut resp = vec![0.0; self.k() * cols.n];
+        e_step(self, cols, &mut resp)
+    }
+
+    /// (BIC, AIC) from the mean log-likelihood per sample on n samples.
+    pub(crate) fn criteria(&self, mean_log_likelihood: f64, n: usize) -> (f64, f64) {
+        let (n, p) = (n as f64, self.n_parameters() as f64);
+        (-2.0 * mean_log_likelihood * n + p * n.ln(), -2.0 * mean_log_likelihood * n + 2.0 * p)
     }
 
     /// Responsibilities p(i | x) of every sample, row-major n × k (`predict_proba`).
@@ -321,14 +338,14 @@ impl Gmm {
 
     /// BIC = −2 ln L + p ln n on data `x`.
     pub fn bic(&self, x: &[f64]) -> Result<f64, LearnError> {
-        let n = self.check_data(x)? as f64;
-        Ok(-2.0 * self.score(x)? * n + self.n_parameters() as f64 * n.ln())
+        let n = self.check_data(x)?;
+        Ok(self.criteria(self.score(x)?, n).0)
     }
 
     /// AIC = −2 ln L + 2p on data `x`.
     pub fn aic(&self, x: &[f64]) -> Result<f64, LearnError> {
-        let n = self.check_data(x)? as f64;
-        Ok(-2.0 * self.score(x)? * n + 2.0 * self.n_parameters() as f64)
+        let n = self.check_data(x)?;
+        Ok(self.criteria(self.score(x)?, n).1)
     }
 
     /// `n` samples drawn from the mixture (row-major), reproducible for a seed.
@@ -390,16 +407,24 @@ impl Gmm {
     /// Fits a mixture of `opts.k` components to `x` (n × d, row-major) by EM, keeping the best
     /// of `opts.n_init` k-means starts (or one warm start).
     pub fn fit(x: &[f64], d: usize, opts: &FitOptions) -> Result<(Gmm, FitReport), LearnError> {
+        check_data(x, d)?;
+        Gmm::fit_columns(x, &Columns::new(x, d), opts)
+    }
+
+    /// [`Gmm::fit`] of data already checked by [`check_data`] and also given by columns.
+    pub(crate) fn fit_columns(
+        x: &[f64],
+        cols: &Columns,
+        opts: &FitOptions,
+    ) -> Result<(Gmm, FitReport), LearnError> {
         opts.validate()?;
-        let n = check_data(x, d)?;
-        if n < opts.k {
-            return Err(LearnError::TooFewSamples { n, k: opts.k });
+        if cols.n < opts.k {
+            return Err(LearnError::TooFewSamples { n: cols.n, k: opts.k });
         }
         let starts = if opts.warm_start.is_some() { 1 } else { opts.n_init };
         let mut best: Option<(Gmm, FitReport)> = None;
-        let cols = Columns::new(x, d);
         for start in 0..starts {
-            let fitted = fit_once(x, &cols, opts, start as u64)?;
+            let fitted = fit_once(x, cols, opts, start as u64)?;
             if best.as_ref().is_none_or(|b| fitted.1.lower_bound > b.1.lower_bound) {
                 best = Some(fitted);
             }
@@ -471,9 +496,20 @@ impl Columns {
         Self { d, n, v }
     }
 
+    /// Column `a`: x_s[a] for every sample s.
     #[inline]
-    fn col(&self, a: usize) -> &[f64] {
+    pub(crate) fn col(&self, a: usize) -> &[f64] {
         &self.v[a * self.n..(a + 1) * self.n]
+    }
+
+    /// Samples n.
+    pub(crate) fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Dimension d.
+    pub(crate) fn d(&self) -> usize {
+        self.d
     }
 }
 
@@ -484,6 +520,26 @@ const BLOCK: usize = 256;
 /// component), as scikit-learn computes them: nk = Σ r + 10 ε, μ = Σ r x / nk,
 /// Σ = Σ r (x − μ)(x − μ)ᵀ / nk + reg · I (a packed lower triangle, by blocks of samples).
 fn m_step(x: &Columns, resp: &[f64], k: usize, reg: f64) -> Result<Gmm, LearnError> {
+    struct Op<'a>(&'a Columns, &'a [f64], usize, f64);
+    impl pulp::WithSimd for Op<'_> {
+        type Output = Result<Gmm, LearnError>;
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
+            m_step_kernel(simd, self.0, self.1, self.2, self.3)
+        }
+    }
+    pulp::Arch::new().dispatch(Op(x, resp, k, reg))
+}
+
+/// [`m_step`]'s body, inlined into each instruction set's version.
+#[inline(always)]
+fn m_step_kernel<S: pulp::Simd>(
+    simd: S,
+    x: &Columns,
+    resp: &[f64],
+    k: usize,
+    reg: f64,
+) -> Result<Gmm, LearnError> {
     let (d, n) = (x.d, x.n);
     let mut weights = Vec::with_capacity(k);
     let mut means = Vec::with_capacity(k);
@@ -494,7 +550,11 @@ fn m_step(x: &Columns, resp: &[f64], k: usize, reg: f64) -> Result<Gmm, LearnErr
     for c in 0..k {
         let r = &resp[c * n..(c + 1) * n];
         let nk = 10.0 * f64::EPSILON + r.iter().sum::<f64>();
-        let mean: Vec<f64> = (0..d).map(|a| dot(r, x.col(a)) / nk).collect();
+        let mut mean = vec![0.0; d];
+        dot_each(simd, r, d, |a| x.col(a), &mut mean);
+        for m in mean.iter_mut() {
+            *m /= nk;
+        }
         packed.fill(0.0);
         for s0 in (0..n).step_by(BLOCK) {
             let len = BLOCK.min(n - s0);
@@ -511,10 +571,19 @@ fn m_step(x: &Columns, resp: &[f64], k: usize, reg: f64) -> Result<Gmm, LearnErr
             let mut t = 0;
             for a in 0..d {
                 let ra = &rdiff[a * BLOCK..a * BLOCK + len];
-                for b in 0..=a {
-                    packed[t] += dot(ra, &diff[b * BLOCK..b * BLOCK + len]);
-                    t += 1;
+                let mut row = [0.0; MAX_PAIRS];
+                let row = &mut row[..(a + 1).min(MAX_PAIRS)];
+                if a < MAX_PAIRS {
+                    dot_each(simd, ra, a + 1, |b| &diff[b * BLOCK..b * BLOCK + len], row);
+                    for (p, v) in packed[t..t + a + 1].iter_mut().zip(row.iter()) {
+                        *p += v;
+                    }
+                } else {
+                    for b in 0..=a {
+                        packed[t + b] += dot(simd, ra, &diff[b * BLOCK..b * BLOCK + len]);
+                    }
                 }
+                t += a + 1;
             }
         }
         let mut cov = vec![0.0; d * d];
@@ -539,13 +608,26 @@ fn m_step(x: &Columns, resp: &[f64], k: usize, reg: f64) -> Result<Gmm, LearnErr
     Ok(g)
 }
 
-/// Σ a·b in four interleaved sums, which the compiler keeps in vector registers.
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
+/// Σ a·b in four interleaved sums: lane l adds the products of the indices ≡ l (mod 4), then
+/// (l₀ + l₁) + (l₂ + l₃) + the tail. With four-lane vectors (AVX2) the lanes are one register;
+/// otherwise the same sums run in scalars, so every instruction set gives the same bits.
+#[inline(always)]
+fn dot<S: pulp::Simd>(simd: S, a: &[f64], b: &[f64]) -> f64 {
+    let b = &b[..a.len()];
+    if S::F64_LANES == 4 {
+        let ((va, ta), (vb, tb)) = (S::as_simd_f64s(a), S::as_simd_f64s(b));
+        let mut acc = simd.splat_f64s(0.0);
+        for (&x, &y) in va.iter().zip(vb) {
+            acc = simd.add_f64s(acc, simd.mul_f64s(x, y));
+        }
+        let l: &[f64] = pulp::bytemuck::cast_slice(std::slice::from_ref(&acc));
+        let tail: f64 = ta.iter().zip(tb).map(|(x, y)| x * y).sum();
+        return (l[0] + l[1]) + (l[2] + l[3]) + tail;
+    }
     let mut acc = [0.0f64; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
-    for (x, y) in ca.zip(cb) {
+    let ((ca, ra), (cb, rb)) = (a.as_chunks::<4>(), b.as_chunks::<4>());
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    for (x, y) in ca.iter().zip(cb) {
         for l in 0..4 {
             acc[l] += x[l] * y[l];
         }
@@ -553,11 +635,104 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
+/// [`dot`] of `a` with each of `M` slices at once, every sum in the same order as [`dot`].
+#[inline(always)]
+fn dots<S: pulp::Simd, const M: usize>(simd: S, a: &[f64], bs: [&[f64]; M]) -> [f64; M] {
+    let n = a.len();
+    let mut out = [0.0; M];
+    if S::F64_LANES == 4 {
+        let (va, ta) = S::as_simd_f64s(a);
+        let vb = bs.map(|b| S::as_simd_f64s(&b[..n]));
+        let mut acc = [simd.splat_f64s(0.0); M];
+        for (i, &x) in va.iter().enumerate() {
+            for m in 0..M {
+                acc[m] = simd.add_f64s(acc[m], simd.mul_f64s(x, vb[m].0[i]));
+            }
+        }
+        for m in 0..M {
+            let l: &[f64] = pulp::bytemuck::cast_slice(std::slice::from_ref(&acc[m]));
+            let tail: f64 = ta.iter().zip(vb[m].1).map(|(x, y)| x * y).sum();
+            out[m] = (l[0] + l[1]) + (l[2] + l[3]) + tail;
+        }
+        return out;
+    }
+    for m in 0..M {
+        out[m] = dot(simd, a, bs[m]);
+    }
+    out
+}
+
+/// Rows of the covariance up to this long get their sums from [`dot_each`] on the stack.
+const MAX_PAIRS: usize = 32;
+
+/// `out[m]` = [`dot`]`(a, b(m))` for m < `out.len()`, four at a time: independent chains hide
+/// the adds' latency, and each sum keeps [`dot`]'s order. `b` must be a plain slicing closure
+/// (it is inlined into the vectorised caller).
+#[inline(always)]
+fn dot_each<'b, S: pulp::Simd>(
+    simd: S,
+    a: &[f64],
+    m: usize,
+    b: impl Fn(usize) -> &'b [f64],
+    out: &mut [f64],
+) {
+    let mut i = 0;
+    while i + 4 <= m {
+        out[i..i + 4].copy_from_slice(&dots(simd, a, [b(i), b(i + 1), b(i + 2), b(i + 3)]));
+        i += 4;
+    }
+    if i + 2 <= m {
+        out[i..i + 2].copy_from_slice(&dots(simd, a, [b(i), b(i + 1)]));
+        i += 2;
+    }
+    if i < m {
+        out[i] = dot(simd, a, b(i));
+    }
+}
+
+/// Samples whose quadratic forms are computed together, in registers.
+const LANES: usize = 16;
+
+/// ‖W (x_s − μ)‖² for the `L` samples from `s` of a block: `diff` holds x − μ by columns
+/// (stride [`BLOCK`]), `w` is W row-major. Row r of W·(x − μ) is summed over t = 0..=r and
+/// squared into `q`, the same sums in the same order for every `L`.
+#[inline(always)]
+fn quad_forms<const L: usize>(w: &[f64], d: usize, diff: &[f64], s: usize, q: &mut [f64]) {
+    let mut qv = [0.0f64; L];
+    for r in 0..d {
+        let mut z = [0.0f64; L];
+        for (t, &wt) in w[r * d..r * d + r + 1].iter().enumerate() {
+            let dv = &diff[t * BLOCK + s..t * BLOCK + s + L];
+            for l in 0..L {
+                z[l] += wt * dv[l];
+            }
+        }
+        for l in 0..L {
+            qv[l] += z[l] * z[l];
+        }
+    }
+    q.copy_from_slice(&qv);
+}
+
 /// E-step: responsibilities into `resp` (k × n); returns the mean log-likelihood per sample.
 /// By blocks of samples: each component's ln π_i + ln N(x; μ_i, Σ_i) over the block (the
 /// triangular solve as column operations), then the log-sum-exp over components, one `exp`
 /// per sample and component (its terms are the unnormalised responsibilities).
 fn e_step(g: &Gmm, x: &Columns, resp: &mut [f64]) -> f64 {
+    struct Op<'a>(&'a Gmm, &'a Columns, &'a mut [f64]);
+    impl pulp::WithSimd for Op<'_> {
+        type Output = f64;
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _: S) -> f64 {
+            e_step_kernel(self.0, self.1, self.2)
+        }
+    }
+    pulp::Arch::new().dispatch(Op(g, x, resp))
+}
+
+/// [`e_step`]'s body, inlined into each instruction set's version.
+#[inline(always)]
+fn e_step_kernel(g: &Gmm, x: &Columns, resp: &mut [f64]) -> f64 {
     let (d, k, n) = (g.d, g.k(), x.n);
     let mut diff = vec![0.0; d * BLOCK];
     let (mut z, mut q) = (vec![0.0; BLOCK], vec![0.0; BLOCK]);
@@ -572,18 +747,12 @@ fn e_step(g: &Gmm, x: &Columns, resp: &mut [f64]) -> f64 {
                     *t = v - m;
                 }
             }
-            q[..len].fill(0.0);
-            for r in 0..d {
-                let w = &comp.inv_chol[r * d..r * d + r + 1];
-                z[..len].fill(0.0);
-                for (t, &wt) in w.iter().enumerate() {
-                    for (zz, &dv) in z[..len].iter_mut().zip(&diff[t * BLOCK..t * BLOCK + len]) {
-                        *zz += wt * dv;
-                    }
-                }
-                for (qq, &zz) in q[..len].iter_mut().zip(&z[..len]) {
-                    *qq += zz * zz;
-                }
+            let lanes = len - len % LANES;
+            for s in (0..lanes).step_by(LANES) {
+                quad_forms::<LANES>(&comp.inv_chol, d, &diff, s, &mut q[s..s + LANES]);
+            }
+            for s in lanes..len {
+                quad_forms::<1>(&comp.inv_chol, d, &diff, s, &mut q[s..s + 1]);
             }
             for (o, &qq) in resp[c * n + s0..c * n + s0 + len].iter_mut().zip(&q[..len]) {
                 *o = comp.log_norm - 0.5 * qq;
@@ -752,6 +921,48 @@ mod tests {
         assert!((warm.score(&x).unwrap() - cold.score(&x).unwrap()).abs() < 1e-4);
         let wrong = Gmm::fit(&x, 2, &FitOptions { warm_start: Some(old), ..FitOptions::new(3) });
         assert!(matches!(wrong, Err(LearnError::BadModel(_))));
+    }
+
+    /// [`dot`] as it was written before the vector versions: four scalar sums.
+    fn dot_reference(a: &[f64], b: &[f64]) -> f64 {
+        let mut acc = [0.0f64; 4];
+        let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+        let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
+        for (x, y) in ca.zip(cb) {
+            for l in 0..4 {
+                acc[l] += x[l] * y[l];
+            }
+        }
+        (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+    }
+
+    fn check_dots<S: pulp::Simd>(simd: S, v: &[f64]) {
+        for len in 0..v.len() / 6 {
+            let b = |m: usize| &v[(m + 1) * len..(m + 2) * len];
+            let a = &v[..len];
+            let want: Vec<f64> = (0..5).map(|m| dot_reference(a, b(m))).collect();
+            assert_eq!(dot(simd, a, b(0)).to_bits(), want[0].to_bits(), "len {len}");
+            let mut out = [0.0; 5];
+            dot_each(simd, a, 5, b, &mut out);
+            let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&out), bits(&want), "len {len}");
+        }
+    }
+
+    #[test]
+    fn every_instruction_set_sums_in_the_same_order() {
+        let v = Gmm::new(vec![1.0], vec![vec![0.3]], vec![vec![2.0]]).unwrap().sample(300, 5);
+        check_dots(pulp::Scalar::new(), &v);
+        if let Some(v3) = pulp::x86::V3::try_new() {
+            check_dots(v3, &v);
+        }
+        // The M-step in scalars and in the dispatched version give the same mixture, bit for bit.
+        let x = two_blobs();
+        let cols = Columns::new(&x, 2);
+        let n = x.len() / 2;
+        let resp: Vec<f64> = (0..3 * n).map(|i| ((i * 7919) % 101) as f64 / 100.0 + 0.01).collect();
+        let scalar = m_step_kernel(pulp::Scalar::new(), &cols, &resp, 3, 1e-6).unwrap();
+        assert_eq!(scalar, m_step(&cols, &resp, 3, 1e-6).unwrap());
     }
 
     proptest! {
