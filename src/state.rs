@@ -59,13 +59,21 @@ impl Entity {
     /// latest [`Entity::history`] entry at or before `now − seconds` (the oldest entry when the
     /// history does not reach back so far), or `speed · seconds` without a history.
     pub fn trail(&self, now: f64, seconds: f64) -> f64 {
+        self.pose.position().dist(self.past_position(now, seconds))
+    }
+    /// Where it was `seconds` before `now`: the latest [`Entity::history`] entry at or before
+    /// `now − seconds` (the oldest entry when the history does not reach back so far), or
+    /// `position − velocity · seconds` without a history.
+    pub fn past_position(&self, now: f64, seconds: f64) -> Point2 {
         let then = now - seconds;
-        let Some(&(_, oldest)) = self.history.first() else { return self.speed() * seconds };
-        let past = match self.history.partition_point(|&(t, _)| t <= then) {
+        let Some(&(_, oldest)) = self.history.first() else {
+            let p = self.pose.position();
+            return Point2::new(p.x - self.velocity.x * seconds, p.y - self.velocity.y * seconds);
+        };
+        match self.history.partition_point(|&(t, _)| t <= then) {
             0 => oldest,
             i => self.history[i - 1].1,
-        };
-        self.pose.position().dist(past)
+        }
     }
     /// Direction of motion when moving faster than 1 cm/s, else the heading.
     pub fn motion_heading(&self) -> f64 {

@@ -212,7 +212,7 @@ impl FollowingSetup {
             k_max: 8,
             n_init: 2,
             methods: Method::ALL.to_vec(),
-            features: ContextFeature::ALL.to_vec(),
+            features: ContextFeature::DEFAULT.to_vec(),
         }
     }
 

@@ -41,11 +41,38 @@ pub enum ContextFeature {
     /// The same 6 s back.
     #[serde(rename = "trail_6s")]
     Trail6,
+    /// Where the target was 2 s ago, in its own frame now: metres ahead of it (negative
+    /// behind; [`Entity::past_position`]). With [`ContextFeature::From2Y`], the direction the
+    /// target came from, which a follower walking its path is on.
+    #[serde(rename = "from_2s_x")]
+    From2X,
+    /// Where the target was 2 s ago, in its own frame now: metres to its left.
+    #[serde(rename = "from_2s_y")]
+    From2Y,
+    /// The same as [`ContextFeature::From2X`], 4 s back.
+    #[serde(rename = "from_4s_x")]
+    From4X,
+    /// The same as [`ContextFeature::From2Y`], 4 s back.
+    #[serde(rename = "from_4s_y")]
+    From4Y,
 }
 
 impl ContextFeature {
     /// Every feature, in the order of their names in [`ContextFeature::NAMES`].
-    pub const ALL: [ContextFeature; 6] = [
+    pub const ALL: [ContextFeature; 10] = [
+        ContextFeature::Speed,
+        ContextFeature::Clearance,
+        ContextFeature::Width,
+        ContextFeature::Trail2,
+        ContextFeature::Trail4,
+        ContextFeature::Trail6,
+        ContextFeature::From2X,
+        ContextFeature::From2Y,
+        ContextFeature::From4X,
+        ContextFeature::From4Y,
+    ];
+    /// The features a context signature uses unless told otherwise.
+    pub const DEFAULT: [ContextFeature; 6] = [
         ContextFeature::Speed,
         ContextFeature::Clearance,
         ContextFeature::Width,
@@ -54,7 +81,18 @@ impl ContextFeature {
         ContextFeature::Trail6,
     ];
     /// The names `--features` and the signature's RON use.
-    pub const NAMES: [&'static str; 6] = ["speed", "clearance", "width", "trail_2s", "trail_4s", "trail_6s"];
+    pub const NAMES: [&'static str; 10] = [
+        "speed",
+        "clearance",
+        "width",
+        "trail_2s",
+        "trail_4s",
+        "trail_6s",
+        "from_2s_x",
+        "from_2s_y",
+        "from_4s_x",
+        "from_4s_y",
+    ];
     /// How far back the trail features look, seconds: the history a query needs.
     pub const HORIZON: f64 = 6.0;
 
@@ -71,6 +109,10 @@ impl ContextFeature {
             ContextFeature::Trail2 => target.trail(now, 2.0),
             ContextFeature::Trail4 => target.trail(now, 4.0),
             ContextFeature::Trail6 => target.trail(now, 6.0),
+            ContextFeature::From2X => pose.to_local(target.past_position(now, 2.0)).x,
+            ContextFeature::From2Y => pose.to_local(target.past_position(now, 2.0)).y,
+            ContextFeature::From4X => pose.to_local(target.past_position(now, 4.0)).x,
+            ContextFeature::From4Y => pose.to_local(target.past_position(now, 4.0)).y,
             ContextFeature::Clearance => match space.as_grid() {
                 Some(g) => g.clearance(pose.position(), CLEARANCE_REACH),
                 None => CLEARANCE_REACH,
@@ -166,9 +208,19 @@ mod tests {
             (v[3] - 1.0).abs() < 1e-12 && (v[4] - 1.5).abs() < 1e-12 && (v[5] - 1.5).abs() < 1e-12,
             "{v:?}"
         );
-        // Without a history, the trail is the speed times the time.
+        // Where it was, in its frame: 1 m and 1.5 m straight behind, …
+        assert!((v[6] + 1.0).abs() < 1e-12 && v[7].abs() < 1e-12, "{v:?}");
+        assert!((v[8] + 1.5).abs() < 1e-12 && v[9].abs() < 1e-12, "{v:?}");
+        // … and to its left once it has turned to face +y.
+        let turned = Entity { pose: Pose2::new(2.25, 0.75, std::f64::consts::FRAC_PI_2), ..target.clone() };
+        assert!(ContextFeature::From2X.value(&g, &turned, 6.0).abs() < 1e-12);
+        assert!((ContextFeature::From2Y.value(&g, &turned, 6.0) - 1.0).abs() < 1e-12);
+        // Without a history, the trail is the speed times the time, and the past position is
+        // back along the velocity.
         let bare = Entity { history: Vec::new(), ..target };
         assert!((ContextFeature::Trail4.value(&g, &bare, 6.0) - 2.0).abs() < 1e-12);
+        assert!((ContextFeature::From2X.value(&g, &bare, 6.0) + 0.6).abs() < 1e-12);
+        assert!((ContextFeature::From2Y.value(&g, &bare, 6.0) + 0.8).abs() < 1e-12);
     }
 
     #[test]

@@ -66,7 +66,12 @@ fn context_features_are_fitted_by_name_and_bad_ones_are_refused() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = std::fs::read_to_string(&csv).expect("csv written");
     let header = text.lines().next().unwrap_or_default();
-    assert!(header.ends_with(",speed,clearance,width,trail_2s,trail_4s,trail_6s"), "{header}");
+    assert!(
+        header.ends_with(
+            ",speed,clearance,width,trail_2s,trail_4s,trail_6s,from_2s_x,from_2s_y,from_4s_x,from_4s_y"
+        ),
+        "{header}"
+    );
     let lib = dir.join("lib.ron");
     let lib_s = lib.display().to_string();
     let fit = |data: &str, features: &str, frame: &str| {
@@ -213,6 +218,8 @@ fn bad_experiment_arguments_exit_2() {
         (&["--features", "speed,depth"][..], "`depth`"),
         (&["--features", ""][..], "at least one context feature"),
         (&["--expert", "lazy"][..], "lazy"),
+        (&["--k-max", "0"][..], "k_max must be at least 1"),
+        (&["--k-max", "90"][..], "train 90 components"),
     ] {
         let out = stam(&[&["experiment", "following"][..], args].concat());
         let err = String::from_utf8_lossy(&out.stderr);

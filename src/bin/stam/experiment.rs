@@ -56,9 +56,13 @@ pub struct FollowingArgs {
     #[arg(long, value_enum, default_value_t = ExpertArg::Paper)]
     expert: ExpertArg,
     /// Context features of `learned_context`, comma-separated (speed, clearance, width,
-    /// trail_2s, trail_4s, trail_6s).
+    /// trail_2s, trail_4s, trail_6s, from_2s_x, from_2s_y, from_4s_x, from_4s_y).
     #[arg(long, default_value = "speed,clearance,width,trail_2s,trail_4s,trail_6s")]
     features: String,
+    /// Most components of every learned signature (k = 1..=k_max, chosen by BIC; the paper
+    /// uses 8).
+    #[arg(long, default_value_t = 8)]
+    k_max: usize,
     /// λ of the gain map m = λ(1 − cost) + (1 − λ)·A_E.
     #[arg(long, default_value_t = 0.3)]
     lambda: f64,
@@ -120,6 +124,7 @@ fn following(a: FollowingArgs) -> Result<ExitCode> {
     setup.features =
         stam::learn::ContextFeature::parse_list(&a.features).map_err(|e| bad(format!("--features: {e}")))?;
     setup.lambda = a.lambda;
+    setup.k_max = a.k_max;
     setup.max_test = a.max_test;
     setup.block_seconds = a.block_seconds;
     setup.held_out = a.held_out;
