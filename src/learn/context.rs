@@ -71,15 +71,9 @@ impl ContextFeature {
         ContextFeature::From4X,
         ContextFeature::From4Y,
     ];
-    /// The features a context signature uses unless told otherwise.
-    pub const DEFAULT: [ContextFeature; 6] = [
-        ContextFeature::Speed,
-        ContextFeature::Clearance,
-        ContextFeature::Width,
-        ContextFeature::Trail2,
-        ContextFeature::Trail4,
-        ContextFeature::Trail6,
-    ];
+    /// The features a context signature uses unless told otherwise: the first six of
+    /// [`ContextFeature::ALL`] (speed, clearance, width and the three trails).
+    pub const DEFAULT: &'static [ContextFeature] = Self::ALL.split_at(6).0;
     /// The names `--features` and the signature's RON use.
     pub const NAMES: [&'static str; 10] = [
         "speed",
