@@ -665,7 +665,7 @@ fn dots<S: pulp::Simd, const M: usize>(simd: S, a: &[f64], bs: [&[f64]; M]) -> [
 /// Rows of the covariance up to this long get their sums from [`dot_each`] on the stack.
 const MAX_PAIRS: usize = 32;
 
-/// `out[m]` = [`dot`]`(a, b(m))` for m < `out.len()`, four at a time: independent chains hide
+/// `out[i]` = [`dot`]`(a, b(i))` for i < `m`, four at a time: independent chains hide
 /// the adds' latency, and each sum keeps [`dot`]'s order. `b` must be a plain slicing closure
 /// (it is inlined into the vectorised caller).
 #[inline(always)]
