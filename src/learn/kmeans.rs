@@ -68,10 +68,10 @@ fn kmeans_kernel(x: &[f64], d: usize, k: usize, rng: &mut impl Rng, max_iter: us
         let far = assign(&cols, &centres, &mut labels, &mut best, &mut dist);
         let mut sums = vec![0.0; k * d];
         let mut counts = vec![0usize; k];
-        for (i, &l) in labels.iter().enumerate() {
+        for (row, &l) in x.chunks_exact(d).zip(labels.iter()) {
             counts[l] += 1;
-            for j in 0..d {
-                sums[l * d + j] += x[i * d + j];
+            for (s, &v) in sums[l * d..(l + 1) * d].iter_mut().zip(row) {
+                *s += v;
             }
         }
         let mut shift = 0.0;
