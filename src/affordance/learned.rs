@@ -189,15 +189,7 @@ impl Learned {
             .fold(0.0, f64::max);
         let mut near = Vec::new();
         space.areas_within(target.position(), reach, &mut near);
-        let pts: Vec<f64> = near
-            .iter()
-            .flat_map(|&a| {
-                let l = target.to_local(space.centre(a));
-                let r = l.norm();
-                let (c, s) = if r > 0.0 { (l.x / r, l.y / r) } else { (1.0, 0.0) };
-                [r, c, s]
-            })
-            .collect();
+        let pts: Vec<f64> = near.iter().flat_map(|&a| range_bearing(target, space.centre(a))).collect();
         // A density over (r, β) is one over positions times r (the area element r dr dβ):
         // divided by r it is the position density, which does not favour far rings.
         let floor = space.as_grid().map_or(0.05, |g| 0.5 * g.resolution());
@@ -235,14 +227,23 @@ impl Learned {
                 Ok(wrap_angle(c.map_err(bad)?.mean()[0]))
             }
             Frame::Polar => {
-                let l = target.to_local(p);
-                let r = l.norm();
-                let (c, s) = if r > 0.0 { (l.x / r, l.y / r) } else { (1.0, 0.0) };
-                let m = self.given(context)?.condition(&[0, 1, 2], &[r, c, s]).map_err(bad)?.mean();
+                let m = self
+                    .given(context)?
+                    .condition(&[0, 1, 2], &range_bearing(target, p))
+                    .map_err(bad)?
+                    .mean();
                 Ok(wrap_angle(m[1].atan2(m[0]) + target.heading))
             }
         }
     }
+}
+
+/// [r, cos β, sin β] of `p` seen from `target`: its range and its bearing from the target's
+/// heading (straight ahead at the target itself).
+fn range_bearing(target: Pose2, p: Point2) -> [f64; 3] {
+    let l = target.to_local(p);
+    let r = l.norm();
+    if r > 0.0 { [r, l.x / r, l.y / r] } else { [0.0, 1.0, 0.0] }
 }
 
 struct Eval {

@@ -102,10 +102,9 @@ pub enum Method {
     Designed,
     /// A mixture over [x, y, cos α, sin α] of the follower in the target's frame.
     LearnedTarget,
-    /// A mixture over [c₁ … c_m, x, y, cos α, sin α]: the setup's context features of the
-    /// target ([`FollowingSetup::features`]: by default its speed, its clearance and the width
-    /// of its way) before the target-frame pose, conditioned on the test sample's features by
-    /// GMR.
+    /// A mixture over [c₁ … c_m, r, cos β, sin β, cos α, sin α]: the setup's context features
+    /// of the target ([`FollowingSetup::features`], by default [`ContextFeature::DEFAULT`])
+    /// before the polar-frame pose, conditioned on the test sample's features by GMR.
     LearnedContext,
     /// The paper's mixture over [x_T, y_T, α_T, x_F, y_F, α_F], queried by GMR.
     LearnedAbsolute,

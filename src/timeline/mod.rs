@@ -283,10 +283,10 @@ impl Timeline {
         })
     }
 
-    /// s_E(t) with τ(t): the entities present at t (an entity on a track with its positions of
-    /// the last [`ContextFeature::HORIZON`](crate::learn::ContextFeature::HORIZON) seconds,
-    /// every 0.5 s, as its [`Entity::history`](crate::state::Entity::history)) and the tasks active at t whose target is
-    /// present.
+    /// s_E(t) with τ(t): the entities present at t and the tasks active at t whose target is
+    /// present. An entity on a track carries its positions of the last
+    /// [`ContextFeature::HORIZON`](crate::learn::ContextFeature::HORIZON) seconds, every 0.5 s,
+    /// as its [`Entity::history`](crate::state::Entity::history).
     pub fn at(&self, t: f64) -> Result<WorldState, TimelineError> {
         let mut entities = Vec::with_capacity(self.actors.len());
         for a in &self.actors {

@@ -57,7 +57,7 @@ pub struct FollowingArgs {
     expert: ExpertArg,
     /// Context features of `learned_context`, comma-separated (speed, clearance, width,
     /// trail_2s, trail_4s, trail_6s, from_2s_x, from_2s_y, from_4s_x, from_4s_y).
-    #[arg(long, default_value = "speed,clearance,width,trail_2s,trail_4s,trail_6s")]
+    #[arg(long, default_value_t = default_features())]
     features: String,
     /// Most components of every learned signature (k = 1..=k_max, chosen by BIC; the paper
     /// uses 8).
@@ -83,6 +83,11 @@ pub struct FollowingArgs {
     /// Print the results as JSON.
     #[arg(long)]
     json: bool,
+}
+
+/// `--features`' default: the names of [`stam::learn::ContextFeature::DEFAULT`].
+fn default_features() -> String {
+    stam::learn::ContextFeature::DEFAULT.iter().map(|f| f.name()).collect::<Vec<_>>().join(",")
 }
 
 /// The expert styles on the command line ([`stam::sim::ExpertStyle`]).
