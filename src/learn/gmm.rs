@@ -13,6 +13,7 @@
 
 use super::LearnError;
 use super::kmeans::kmeans_labels;
+use super::vexp;
 use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -454,13 +455,13 @@ pub(crate) fn check_data(x: &[f64], d: usize) -> Result<usize, LearnError> {
     Ok(x.len() / d)
 }
 
-/// ln Σ exp(v), stable.
+/// ln Σ exp(v), stable, with the E-step's `exp`.
 pub(crate) fn log_sum_exp(v: &[f64]) -> f64 {
     let m = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if !m.is_finite() {
         return m;
     }
-    m + v.iter().map(|x| (x - m).exp()).sum::<f64>().ln()
+    m + v.iter().map(|&x| vexp::exp(x - m)).sum::<f64>().ln()
 }
 
 fn standard_normal(rng: &mut impl Rng) -> f64 {
@@ -770,7 +771,7 @@ fn e_step_kernel(g: &Gmm, x: &Columns, resp: &mut [f64]) -> f64 {
         for c in 0..k {
             let row = &mut resp[c * n + s0..c * n + s0 + len];
             for ((v, &mm), ss) in row.iter_mut().zip(&m[..len]).zip(sum[..len].iter_mut()) {
-                *v = (*v - mm).exp();
+                *v = vexp::exp(*v - mm);
                 *ss += *v;
             }
         }

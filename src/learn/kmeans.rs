@@ -132,11 +132,11 @@ fn assign(
         lab.fill(0);
         for (c, centre) in centres.chunks_exact(d).enumerate() {
             sq_dists(cols, centre, s0, dist);
+            // Selects, not branches, so that the loop runs in vector registers.
             for ((b, l), &dd) in best.iter_mut().zip(lab.iter_mut()).zip(dist.iter()) {
-                if dd < *b {
-                    *b = dd;
-                    *l = c;
-                }
+                let nearer = dd < *b;
+                *b = if nearer { dd } else { *b };
+                *l = if nearer { c } else { *l };
             }
         }
         for (i, &bd) in best.iter().enumerate() {
@@ -166,21 +166,20 @@ fn seed_plus_plus(x: &[f64], cols: &Columns, k: usize, rng: &mut impl Rng) -> Ve
     }
     let mut cand_closest = vec![0.0; n];
     let mut best_closest = vec![0.0; n];
+    let mut cumulative = vec![0.0; n];
     for _ in 1..k {
         let mut best: Option<(usize, f64)> = None;
+        // The running sums of the squared distances, once for all trials: the candidate is the
+        // first sample whose running sum reaches r (non-decreasing, so a binary search).
+        let mut acc = 0.0;
+        for (cu, &c) in cumulative.iter_mut().zip(&closest) {
+            acc += c;
+            *cu = acc;
+        }
         for _ in 0..trials {
             let cand = if pot > 0.0 {
                 let r = rng.random::<f64>() * pot;
-                let mut acc = 0.0;
-                let mut pick = n - 1;
-                for (i, &c) in closest.iter().enumerate() {
-                    acc += c;
-                    if acc >= r {
-                        pick = i;
-                        break;
-                    }
-                }
-                pick
+                cumulative.partition_point(|&cu| cu < r).min(n - 1)
             } else {
                 rng.random_range(0..n)
             };

@@ -18,6 +18,7 @@
 //! | `pose.rs` | demonstrations as features: the target's frame or the paper's absolute poses |
 //! | `context.rs` | features of the situation a signature may condition on: speed, clearance, width |
 //! | `csv.rs` | reading demonstration CSV files |
+//! | `vexp.rs` | the E-step's `exp`, vectorised and the same bits on every CPU |
 
 mod bic;
 mod context;
@@ -27,6 +28,7 @@ mod gmr;
 mod grid;
 pub mod kmeans;
 mod pose;
+mod vexp;
 
 pub use bic::{Candidate, Selection, select_by_bic};
 pub use context::{
