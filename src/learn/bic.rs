@@ -39,11 +39,18 @@ pub struct Selection {
 /// lowest BIC. Every (k, restart) pair is fitted in parallel with its own seed, so the result
 /// does not depend on the number of threads.
 ///
-/// Each k below k_max also gets one more start: the best (k+1)-component fit with its two
-/// closest components merged (the pair of least Runnalls KL bound, moment-preserving), refined
-/// by EM. The k-means starts find the same basin again and again when the data has more
-/// clusters than components; the merge start keeps the clusters and gives up the pair that
-/// costs least. The kept fit per k is the start with the best lower bound, as with restarts.
+/// Two more starts per k, refined by EM, beside the k-means ones (the moves of split-and-merge
+/// EM, Ueda et al. 2000):
+/// - a split start for each k ≥ 2: the best (k−1)-component fit with its widest component cut
+///   in two along its principal axis ([`split_largest`]), all k in parallel;
+/// - a merge start for each k below k_max, from k_max − 1 down: the best (k+1)-component fit
+///   with its two closest components merged (the pair of least Runnalls KL bound,
+///   moment-preserving).
+///
+/// The k-means starts find the same basin again and again when the data has more clusters than
+/// components; a split start adds a component where the fit below was stretched thinnest, and a
+/// merge start keeps the clusters and gives up the pair that costs least. The kept fit per k is
+/// the start with the best lower bound, as with restarts.
 pub fn select_by_bic(x: &[f64], d: usize, k_max: usize, base: &FitOptions) -> Result<Selection, LearnError> {
     let n = check_data(x, d)?;
     if k_max == 0 {
@@ -70,6 +77,23 @@ pub fn select_by_bic(x: &[f64], d: usize, k_max: usize, base: &FitOptions) -> Re
         .collect();
     let mut best: Vec<Option<(Gmm, FitReport)>> = vec![None; k_max + 1];
     for f in fits {
+        let (k, g, r) = f?;
+        if best[k].as_ref().is_none_or(|b| r.lower_bound > b.1.lower_bound) {
+            best[k] = Some((g, r));
+        }
+    }
+    // Upward starts, every k at once: the best (k − 1)-component fit with one component split.
+    let splits: Vec<(usize, Gmm)> = (2..=k_max)
+        .filter_map(|k| best[k - 1].as_ref().and_then(|(g, _)| split_largest(g)).map(|g| (k, g)))
+        .collect();
+    let refined: Vec<Result<(usize, Gmm, FitReport), LearnError>> = splits
+        .into_par_iter()
+        .map(|(k, w)| {
+            let opts = FitOptions { k, n_init: 1, warm_start: Some(w), ..base.clone() };
+            Gmm::fit_columns(x, &cols, &opts).map(|(g, r)| (k, g, r))
+        })
+        .collect();
+    for f in refined {
         let (k, g, r) = f?;
         if best[k].as_ref().is_none_or(|b| r.lower_bound > b.1.lower_bound) {
             best[k] = Some((g, r));
@@ -165,6 +189,46 @@ fn merge_closest(g: &Gmm) -> Option<Gmm> {
     Gmm::new(weights, means, covs).ok()
 }
 
+/// The mixture with one more component: the component c of largest π_c·|Σ_c|^½ (the most
+/// probability mass over the most volume, where one Gaussian most likely covers two clusters)
+/// split in two along its principal axis v of eigenvalue λ: means μ_c ± ½√λ v, covariances
+/// Σ_c − ¼λ v vᵀ, weights π_c / 2, so that the pair keeps the parent's mean and covariance.
+/// `None` if no covariance factorises.
+fn split_largest(g: &Gmm) -> Option<Gmm> {
+    let (k, d) = (g.k(), g.dim());
+    let mut pick: Option<(f64, usize)> = None;
+    for c in 0..k {
+        let sym = nalgebra::DMatrix::from_row_slice(d, d, &g.covariances()[c]);
+        let Some(ch) = sym.cholesky() else { continue };
+        let l = ch.l();
+        let half_logdet: f64 = (0..d).map(|r| l[(r, r)].ln()).sum();
+        let score = g.weights()[c].ln() + half_logdet;
+        if pick.is_none_or(|(b, _)| score > b) {
+            pick = Some((score, c));
+        }
+    }
+    let (_, c) = pick?;
+    let sym = nalgebra::DMatrix::from_row_slice(d, d, &g.covariances()[c]);
+    let eig = sym.symmetric_eigen();
+    let top = (0..d).max_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]))?;
+    let lambda = eig.eigenvalues[top].max(0.0);
+    let v = eig.eigenvectors.column(top);
+    let step = 0.5 * lambda.sqrt();
+    let cov: Vec<f64> =
+        (0..d * d).map(|t| g.covariances()[c][t] - 0.25 * lambda * v[t / d] * v[t % d]).collect();
+    let mut weights = g.weights().to_vec();
+    let mut means = g.means().to_vec();
+    let mut covs = g.covariances().to_vec();
+    weights[c] *= 0.5;
+    weights.push(weights[c]);
+    let mu = means[c].clone();
+    means[c] = (0..d).map(|a| mu[a] + step * v[a]).collect();
+    means.push((0..d).map(|a| mu[a] - step * v[a]).collect());
+    covs[c] = cov.clone();
+    covs.push(cov);
+    Gmm::new(weights, means, covs).ok()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -200,6 +264,37 @@ mod tests {
         let (one, two) = (run(1), run(2));
         assert_eq!(one.candidates, two.candidates);
         assert_eq!(one.model, two.model);
+    }
+
+    #[test]
+    fn splitting_keeps_the_moments_of_the_widest_component() {
+        let g = Gmm::new(
+            vec![0.5, 0.5],
+            vec![vec![0.0, 0.0], vec![10.0, 0.0]],
+            vec![vec![0.1, 0.0, 0.0, 0.1], vec![4.0, 1.0, 1.0, 1.0]],
+        )
+        .unwrap();
+        let s = split_largest(&g).unwrap();
+        assert_eq!(s.k(), 3);
+        // The narrow component is untouched; the wide one became components 1 and 2.
+        assert_eq!(s.means()[0], g.means()[0]);
+        assert_eq!(s.covariances()[0], g.covariances()[0]);
+        let (w1, w2) = (s.weights()[1], s.weights()[2]);
+        assert!((w1 - 0.25).abs() < 1e-15 && (w2 - 0.25).abs() < 1e-15);
+        let (m1, m2) = (&s.means()[1], &s.means()[2]);
+        for a in 0..2 {
+            assert!(((m1[a] + m2[a]) / 2.0 - g.means()[1][a]).abs() < 1e-12);
+        }
+        // The pair's covariance: the halves' own plus the spread of their means.
+        for t in 0..4 {
+            let (a, b) = (t / 2, t % 2);
+            let mu = &g.means()[1];
+            let pair = 0.5 * (s.covariances()[1][t] + (m1[a] - mu[a]) * (m1[b] - mu[b]))
+                + 0.5 * (s.covariances()[2][t] + (m2[a] - mu[a]) * (m2[b] - mu[b]));
+            assert!((pair - g.covariances()[1][t]).abs() < 1e-12, "entry {t}: {pair}");
+        }
+        // The cut runs along the principal axis, here mostly x.
+        assert!((m1[0] - m2[0]).abs() > 3.0 * (m1[1] - m2[1]).abs());
     }
 
     #[test]
