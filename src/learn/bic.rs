@@ -78,9 +78,7 @@ pub fn select_by_bic(x: &[f64], d: usize, k_max: usize, base: &FitOptions) -> Re
     let mut best: Vec<Option<(Gmm, FitReport)>> = vec![None; k_max + 1];
     for f in fits {
         let (k, g, r) = f?;
-        if best[k].as_ref().is_none_or(|b| r.lower_bound > b.1.lower_bound) {
-            best[k] = Some((g, r));
-        }
+        keep_better(&mut best[k], g, r);
     }
     // Upward starts, every k at once: the best (k − 1)-component fit with one component split.
     let splits: Vec<(usize, Gmm)> = (2..=k_max)
@@ -95,18 +93,14 @@ pub fn select_by_bic(x: &[f64], d: usize, k_max: usize, base: &FitOptions) -> Re
         .collect();
     for f in refined {
         let (k, g, r) = f?;
-        if best[k].as_ref().is_none_or(|b| r.lower_bound > b.1.lower_bound) {
-            best[k] = Some((g, r));
-        }
+        keep_better(&mut best[k], g, r);
     }
     // Downward pass: k_max − 1 … 1, each seeded by merging the best fit of k + 1.
     for k in (1..k_max).rev() {
         let Some(merged) = best[k + 1].as_ref().and_then(|(g, _)| merge_closest(g)) else { continue };
         let opts = FitOptions { k, n_init: 1, warm_start: Some(merged), ..base.clone() };
         let (g, r) = Gmm::fit_columns(x, &cols, &opts)?;
-        if best[k].as_ref().is_none_or(|b| r.lower_bound > b.1.lower_bound) {
-            best[k] = Some((g, r));
-        }
+        keep_better(&mut best[k], g, r);
     }
     let mut candidates = Vec::new();
     let mut chosen: Option<(f64, usize, Gmm)> = None;
@@ -127,6 +121,13 @@ pub fn select_by_bic(x: &[f64], d: usize, k_max: usize, base: &FitOptions) -> Re
         value: 0.0,
     })?;
     Ok(Selection { candidates, chosen_k, model })
+}
+
+/// Keeps the fit `(g, r)` in `slot` if its final lower bound beats the one kept there.
+fn keep_better(slot: &mut Option<(Gmm, FitReport)>, g: Gmm, r: FitReport) {
+    if slot.as_ref().is_none_or(|b| r.lower_bound > b.1.lower_bound) {
+        *slot = Some((g, r));
+    }
 }
 
 /// The mixture with its pair of components of least Runnalls bound

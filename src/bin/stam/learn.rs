@@ -21,9 +21,9 @@ pub enum LearnCommand {
         #[arg(long, value_parser = parse_frame)]
         frame: Option<stam::learn::Frame>,
         /// Context features the signature conditions on, comma-separated (speed, clearance,
-        /// width, trail_2s, trail_4s, trail_6s): columns of the CSV as `stam simulate` writes
-        /// them, fitted before the pose and given by the situation at query time. With --frame
-        /// target or polar.
+        /// width, trail_2s, trail_4s, trail_6s, from_2s_x, from_2s_y, from_4s_x, from_4s_y):
+        /// columns of the CSV as `stam simulate` writes them, fitted before the pose and given
+        /// by the situation at query time. With --frame target or polar.
         #[arg(long)]
         features: Option<String>,
         /// Largest number of components.
