@@ -912,6 +912,34 @@ mod tests {
     }
 
     #[test]
+    fn score_is_score_samples_averaged_bit_for_bit() {
+        // The E-step (by blocks, in vector registers) and score_samples (sample by sample) share
+        // their sums' order and their exp. Overlapping components, so that every sample's sum
+        // has terms of one size; 613 samples: two whole blocks and a ragged one.
+        let truth = Gmm::new(
+            vec![0.2, 0.5, 0.3],
+            vec![vec![0.0, 0.0, 0.1], vec![0.3, -0.2, 0.0], vec![-0.1, 0.2, 0.4]],
+            vec![
+                vec![1.0, 0.3, 0.0, 0.3, 2.0, 0.1, 0.0, 0.1, 0.5],
+                vec![0.5, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.5],
+                vec![3.0, -1.0, 0.2, -1.0, 1.0, 0.0, 0.2, 0.0, 1.5],
+            ],
+        )
+        .unwrap();
+        let x = truth.sample(613, 4);
+        let per_sample = truth.score_samples(&x).unwrap();
+        let mut sum = 0.0;
+        for v in &per_sample {
+            sum += v;
+        }
+        assert_eq!(truth.score(&x).unwrap().to_bits(), (sum / 613.0).to_bits());
+        // One sample at a time, where no sum over samples can hide a last bit.
+        let differ =
+            (0..613).filter(|&i| truth.score(&x[i * 3..i * 3 + 3]).unwrap() != per_sample[i]).count();
+        assert_eq!(differ, 0, "{differ} of 613 samples differ");
+    }
+
+    #[test]
     fn warm_refit_after_appending_data_matches_a_cold_fit() {
         let x = two_blobs();
         let half = &x[..x.len() / 2];
