@@ -123,6 +123,14 @@ pub fn select_by_bic(x: &[f64], d: usize, k_max: usize, base: &FitOptions) -> Re
     Ok(Selection { candidates, chosen_k, model })
 }
 
+/// ln |Σ| of a d × d covariance (row-major) from its Cholesky factor; `None` if it does not
+/// factorise.
+fn log_det(cov: &[f64], d: usize) -> Option<f64> {
+    let ch = nalgebra::DMatrix::from_row_slice(d, d, cov).cholesky()?;
+    let l = ch.l();
+    Some(2.0 * (0..d).map(|r| l[(r, r)].ln()).sum::<f64>())
+}
+
 /// Keeps the fit `(g, r)` in `slot` if its final lower bound beats the one kept there.
 fn keep_better(slot: &mut Option<(Gmm, FitReport)>, g: Gmm, r: FitReport) {
     if slot.as_ref().is_none_or(|b| r.lower_bound > b.1.lower_bound) {
@@ -138,12 +146,7 @@ fn merge_closest(g: &Gmm) -> Option<Gmm> {
     if k < 2 {
         return None;
     }
-    let logdet = |c: &[f64]| {
-        nalgebra::DMatrix::from_row_slice(d, d, c).cholesky().map(|ch| {
-            let l = ch.l();
-            2.0 * (0..d).map(|r| l[(r, r)].ln()).sum::<f64>()
-        })
-    };
+    let logdet = |c: &[f64]| log_det(c, d);
     let merge = |i: usize, j: usize| {
         let (wi, wj) = (g.weights()[i], g.weights()[j]);
         let w = wi + wj;
@@ -199,11 +202,8 @@ fn split_largest(g: &Gmm) -> Option<Gmm> {
     let (k, d) = (g.k(), g.dim());
     let mut pick: Option<(f64, usize)> = None;
     for c in 0..k {
-        let sym = nalgebra::DMatrix::from_row_slice(d, d, &g.covariances()[c]);
-        let Some(ch) = sym.cholesky() else { continue };
-        let l = ch.l();
-        let half_logdet: f64 = (0..d).map(|r| l[(r, r)].ln()).sum();
-        let score = g.weights()[c].ln() + half_logdet;
+        let Some(ld) = log_det(&g.covariances()[c], d) else { continue };
+        let score = g.weights()[c].ln() + 0.5 * ld;
         if pick.is_none_or(|(b, _)| score > b) {
             pick = Some((score, c));
         }
