@@ -1,7 +1,7 @@
 //! A learned STA: θ is a Gaussian mixture fitted to demonstrations.
 //!
 //! For the target's pose in s_E(t), the map scores each area by the density of the follower's
-//! position there, given the target's pose:
+//! position there (in the polar frame, of its range and bearing), given the target's pose:
 //!
 //! - [`Frame::Target`]: the model is p(x, y, cos α, sin α) of the follower in the target's
 //!   frame; the position marginal p(x, y) is rotated and moved onto the target's pose.
@@ -15,9 +15,13 @@
 //! affordance is prepared (row by row on a grid, area by area elsewhere).
 //!
 //! - **Polar frame** ([`Frame::Polar`]): the (r, cos β, sin β) marginal is evaluated at each
-//!   area's range and bearing from the target and divided by r, the area element of r dr dβ,
-//!   so that it is a density over positions. On a grid each component is widened by a cell's
-//!   extent first, and areas past every component's mean range + 6 σ score 0.
+//!   area's range and bearing from the target: the likelihood of that range and bearing, so
+//!   the top area is at the model's most likely (r, β). It is *not* divided by r (the area
+//!   element of r dr dβ), which would make it a density over positions: that moves the top
+//!   area inwards by about σ_r²/r and grows without bound at the target. In the following
+//!   experiment (docs/experiments.md) it left the context signature 13 % below a constant in
+//!   the apartment, where the (r, β) likelihood gets it 24 % below. On a grid each component is widened by a cell's extent first, and
+//!   areas past every component's mean range + 6 σ score 0.
 //! - **With context** ([`Learned::context`], target or polar frame): the model is
 //!   p(c₁ … c_m, pose features), the context features of the situation first
 //!   ([`ContextFeature`]); GMR conditions it on the features of s_E(t) and E at the target, and
@@ -190,13 +194,10 @@ impl Learned {
         let mut near = Vec::new();
         space.areas_within(target.position(), reach, &mut near);
         let pts: Vec<f64> = near.iter().flat_map(|&a| range_bearing(target, space.centre(a))).collect();
-        // A density over (r, β) is one over positions times r (the area element r dr dβ):
-        // divided by r it is the position density, which does not favour far rings.
-        let floor = space.as_grid().map_or(0.05, |g| 0.5 * g.resolution());
+        // The likelihood of each area's (r, β), not divided by r: see the module docs.
         let mut out = vec![0.0; space.len()];
-        for ((&a, v), p) in near.iter().zip(polar.score_samples(&pts).map_err(bad)?).zip(pts.chunks_exact(3))
-        {
-            out[a] = v.exp() / p[0].max(floor);
+        for (&a, v) in near.iter().zip(polar.score_samples(&pts).map_err(bad)?) {
+            out[a] = v.exp();
         }
         Ok(out)
     }
@@ -392,6 +393,38 @@ mod tests {
         // A polar model has no Gaussian over positions to hand out.
         assert!(l.position_density_in(Pose2::default(), &[0.0]).is_err());
         assert!(l.position_density_in(Pose2::default(), &[]).is_err());
+    }
+
+    /// One component at r = 1.5 m (σ_r = 0.5 m) straight behind: the top area is at the most
+    /// likely range, not σ_r²/r ≈ 0.17 m inwards as the position density p(r, β)/r would put it.
+    #[test]
+    fn the_polar_map_peaks_at_the_most_likely_range() {
+        let diag = |v: [f64; 5]| {
+            let mut c = vec![0.0; 25];
+            for (i, x) in v.into_iter().enumerate() {
+                c[i * 6] = x;
+            }
+            c
+        };
+        let model = Gmm::new(
+            vec![1.0],
+            vec![vec![1.5, -1.0, 0.0, 1.0, 0.0]],
+            vec![diag([0.25, 0.04, 0.04, 0.04, 0.04])],
+        )
+        .unwrap();
+        let columns = (0..5).map(|i| format!("f{i}")).collect();
+        let l = Learned { frame: Some(Frame::Polar), columns, model, context: Vec::new() };
+        let g = open_grid();
+        let (s, t) = alice();
+        let m = evaluate(&l, &Context { space: &g, state: &s, task: &t }).unwrap();
+        let best = g.centre(m.argmax().unwrap());
+        assert!((best.x + 1.5).abs() <= 0.05 + 1e-9 && best.y.abs() <= 0.05 + 1e-9, "best at {best:?}");
+        // Nearer than the mean range the score falls as the Gaussian in r says.
+        // (The bearing adds under 2 % at these two cells, the division by r would add 48 %.)
+        let at = |x: f64| m[g.locate(Point2::new(x, 0.05)).unwrap()] as f64;
+        let gauss = |x: f64| (-(x.hypot(0.05) - 1.5).powi(2) / (2.0 * (0.25 + 0.01 / 12.0))).exp();
+        let (got, want) = (at(-1.05) / at(-1.55), gauss(1.05) / gauss(1.55));
+        assert!((got - want).abs() < 0.03, "{got} vs {want}");
     }
 
     #[test]
