@@ -127,13 +127,13 @@ impl ContextFeature {
         let mut out = Vec::new();
         for name in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
             let f = Self::ALL.iter().copied().find(|f| f.name() == name).ok_or_else(|| {
-                LearnError::BadModel(format!(
+                LearnError::BadFeatureList(format!(
                     "unknown context feature `{name}` (known: {})",
                     Self::NAMES.join(", ")
                 ))
             })?;
             if out.contains(&f) {
-                return Err(LearnError::BadModel(format!("context feature `{name}` is named twice")));
+                return Err(LearnError::BadFeatureList(format!("context feature `{name}` is named twice")));
             }
             out.push(f);
         }
@@ -232,7 +232,7 @@ mod tests {
             vec![ContextFeature::Speed, ContextFeature::Clearance, ContextFeature::Trail4]
         );
         let e = ContextFeature::parse_list("speed,depth").unwrap_err().to_string();
-        assert!(e.contains("`depth`") && e.contains("trail_6s"), "{e}");
+        assert!(e.contains("`depth`") && e.contains("trail_6s") && !e.contains("mixture"), "{e}");
         assert!(ContextFeature::parse_list("speed,speed").is_err());
         let x = [0.5, 1.0, 2.0, 0.5, 1.5, 3.0];
         let e = check_variance(&x, 3, &[ContextFeature::Speed]).unwrap_err().to_string();

@@ -92,6 +92,9 @@ pub enum LearnError {
     /// A model whose parts do not fit together.
     #[error("invalid mixture: {0}")]
     BadModel(String),
+    /// A list of context feature names with an unknown or repeated name.
+    #[error("{0}")]
+    BadFeatureList(String),
     /// A file that could not be read.
     #[error("{file}: {message}")]
     Io {
