@@ -20,8 +20,9 @@
 //!   element of r dr dβ), which would make it a density over positions: that moves the top
 //!   area inwards by about σ_r²/r and grows without bound at the target. In the following
 //!   experiment (docs/experiments.md) it left the context signature 13 % below a constant in
-//!   the apartment, where the (r, β) likelihood gets it 24 % below. On a grid each component is widened by a cell's extent first, and
-//!   areas past every component's mean range + 6 σ score 0.
+//!   the apartment, where the (r, β) likelihood gets it 24 % below. On a grid each component
+//!   is widened by a cell's extent first, and areas past every component's mean range + 6 σ
+//!   score 0.
 //! - **With context** ([`Learned::context`], target or polar frame): the model is
 //!   p(c₁ … c_m, pose features), the context features of the situation first
 //!   ([`ContextFeature`]); GMR conditions it on the features of s_E(t) and E at the target, and

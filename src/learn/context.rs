@@ -127,13 +127,13 @@ impl ContextFeature {
         let mut out = Vec::new();
         for name in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
             let f = Self::ALL.iter().copied().find(|f| f.name() == name).ok_or_else(|| {
-                LearnError::BadFeatureList(format!(
+                LearnError::BadFeature(format!(
                     "unknown context feature `{name}` (known: {})",
                     Self::NAMES.join(", ")
                 ))
             })?;
             if out.contains(&f) {
-                return Err(LearnError::BadFeatureList(format!("context feature `{name}` is named twice")));
+                return Err(LearnError::BadFeature(format!("context feature `{name}` is named twice")));
             }
             out.push(f);
         }
@@ -160,7 +160,7 @@ pub fn constant_feature(x: &[f64], d: usize, features: &[ContextFeature]) -> Opt
 /// with zero variance cannot be conditioned on.
 pub fn check_variance(x: &[f64], d: usize, features: &[ContextFeature]) -> Result<(), LearnError> {
     match constant_feature(x, d, features) {
-        Some((j, v0)) => Err(LearnError::BadModel(zero_variance(features[j], v0))),
+        Some((j, v0)) => Err(LearnError::BadFeature(zero_variance(features[j], v0))),
         None => Ok(()),
     }
 }
@@ -236,7 +236,7 @@ mod tests {
         assert!(ContextFeature::parse_list("speed,speed").is_err());
         let x = [0.5, 1.0, 2.0, 0.5, 1.5, 3.0];
         let e = check_variance(&x, 3, &[ContextFeature::Speed]).unwrap_err().to_string();
-        assert!(e.contains("speed") && e.contains("zero variance"), "{e}");
+        assert!(e.contains("speed") && e.contains("zero variance") && !e.contains("mixture"), "{e}");
         assert!(check_variance(&x, 3, &[ContextFeature::Speed, ContextFeature::Clearance]).is_err());
         assert!(check_variance(&[0.5, 1.0, 0.6, 1.5], 2, &[ContextFeature::Speed]).is_ok());
     }

@@ -92,9 +92,10 @@ pub enum LearnError {
     /// A model whose parts do not fit together.
     #[error("invalid mixture: {0}")]
     BadModel(String),
-    /// A list of context feature names with an unknown or repeated name.
+    /// A context feature that cannot be used: an unknown or repeated name, or a feature that is
+    /// constant in the training data.
     #[error("{0}")]
-    BadFeatureList(String),
+    BadFeature(String),
     /// A file that could not be read.
     #[error("{file}: {message}")]
     Io {
