@@ -17,9 +17,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("{:>6}  {:<18} {:>6}  {:<18} {:>6}", "time", "grid: goal in", "A_E", "rooms: goal", "A_E");
     for h in hours {
         world.set_time(day + h * 3600.0)?;
-        let task = world.state.tasks()[0].clone();
-        let grid = world.tick(0, &task)?;
-        let rooms = world.tick(1, &task)?;
+        let grid = world.tick(0)?;
+        let rooms = world.tick(1)?;
         let room_of = |space: &dyn stam::space::Space, o: &stam::pipeline::Outcome| match &o.goal {
             Ok(g) => {
                 let name = space.label(g.area).unwrap_or("-").to_string();

@@ -73,11 +73,30 @@ impl Phi {
                     return Err(ComposeError::BadWeight { index, value });
                 }
             }
-            if w.iter().all(|&v| v == 0.0) {
+            if !w.is_empty() && w.iter().all(|&v| v == 0.0) {
                 return Err(ComposeError::BadWeight { index: 0, value: 0.0 });
             }
         }
         Ok(())
+    }
+
+    /// The same φ with these weights (one per input) where it is weighted; the others as they
+    /// are.
+    pub fn reweighted(&self, weights: Vec<f64>) -> Phi {
+        match self {
+            Phi::WeightedSum(_) => Phi::WeightedSum(weights),
+            Phi::WeightedGeometricMean(_) => Phi::WeightedGeometricMean(weights),
+            other => other.clone(),
+        }
+    }
+
+    /// The weight of input `i`: its own for a weighted φ (`None` past the list), 1 for the
+    /// others.
+    pub fn weight(&self, i: usize) -> Option<f64> {
+        match self {
+            Phi::WeightedSum(w) | Phi::WeightedGeometricMean(w) => w.get(i).copied(),
+            _ => Some(1.0),
+        }
     }
 
     /// Whether a known 0 from input `i` makes φ 0 whatever the other inputs are (a product, a

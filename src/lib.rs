@@ -8,6 +8,7 @@
 //! | --- | --- |
 //! | E, the environment representation; its areas | [`space::Space`] ([`GridSpace`](space::GridSpace), [`TopoSpace`](space::TopoSpace), [`RoomSpace`](space::RoomSpace)); [`space::AreaId`] |
 //! | s_E(t), τ(t) (the e-module) | [`state::WorldState`], [`state::Task`] |
+//! | {τ(t)} composed: f^{τ_i}_{E,θ(i)} per task, one A_E | [`tasks::TaskLayers`], [`pipeline::Layer::task`] |
 //! | f_{E,θ}: S × T → A_E, an STA | [`affordance::Affordance`], [`affordance::evaluate`] |
 //! | θ, the signature; the a-module | the affordance's fields; [`library::Signature`], [`library::Library`] |
 //! | A_E^i, A_E | [`map::AreaMap`] |
@@ -71,6 +72,7 @@ pub mod select;
 pub mod sim;
 pub mod space;
 pub mod state;
+pub mod tasks;
 pub mod temporal;
 pub mod timeline;
 pub mod world;
@@ -80,7 +82,8 @@ pub use error::{Error, ParamError};
 /// The names most programs need.
 pub mod prelude {
     pub use crate::affordance::{
-        Affordance, BearingSector, Context, DistanceBand, PersonalSpace, SemanticLabels, Visibility, evaluate,
+        Affordance, BearingSector, Context, DistanceBand, KeepAway, PersonalSpace, SemanticLabels,
+        Visibility, evaluate,
     };
     pub use crate::compose::Phi;
     pub use crate::costmap::{Inflation, costmap};
@@ -93,6 +96,7 @@ pub mod prelude {
     pub use crate::select::{Criterion, SelectParams, select};
     pub use crate::space::{GridSpace, RoomSpace, Space, TopoSpace};
     pub use crate::state::{Entity, EntityKind, Task, TaskKind, WorldState};
+    pub use crate::tasks::{TaskLayer, TaskLayers};
 }
 
 /// The README's Rust snippets, compiled and run as doc-tests.

@@ -4,8 +4,8 @@
 //! [`Affordance`]); a [`Library`] names them so that worlds and tasks refer to them by name.
 
 use crate::affordance::{
-    Affordance, AffordanceError, BearingSector, Context, DistanceBand, Evaluator, Learned, PersonalSpace,
-    SemanticLabels, Temporal, Visibility,
+    Affordance, AffordanceError, BearingSector, Context, DistanceBand, Evaluator, KeepAway, Learned,
+    PersonalSpace, SemanticLabels, Temporal, Visibility,
 };
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -22,6 +22,8 @@ pub enum Signature {
     PersonalSpace(PersonalSpace),
     /// See [`Visibility`].
     Visibility(Visibility),
+    /// See [`KeepAway`].
+    KeepAway(KeepAway),
     /// See [`SemanticLabels`].
     Semantic(SemanticLabels),
     /// A signature learned from demonstrations; see [`Learned`].
@@ -37,6 +39,7 @@ impl Signature {
             Signature::BearingSector(s) => s,
             Signature::PersonalSpace(s) => s,
             Signature::Visibility(s) => s,
+            Signature::KeepAway(s) => s,
             Signature::Semantic(s) => s,
             Signature::Learned(s) => s,
             Signature::Temporal(s) => s,
@@ -49,6 +52,7 @@ impl Signature {
             Signature::BearingSector(s) => s.validate(),
             Signature::PersonalSpace(s) => s.validate(),
             Signature::Visibility(s) => s.validate(),
+            Signature::KeepAway(s) => s.validate(),
             Signature::Semantic(s) => s.validate(),
             // A mixture is checked when it is built or read.
             Signature::Learned(_) => Ok(()),
@@ -177,21 +181,9 @@ impl Library {
     /// target's own excluded) and `target-visible` (8 m range).
     pub fn following() -> Self {
         let mut l = Self::default();
-        l.insert("follow-distance", Signature::DistanceBand(DistanceBand { min: 1.2, max: 2.0, soft: 0.6 }));
-        l.insert(
-            "follow-behind",
-            Signature::BearingSector(BearingSector {
-                centre: std::f64::consts::PI,
-                half_width: 0.6,
-                soft: 1.2,
-                use_motion: true,
-            }),
-        );
-        l.insert(
-            "personal-space",
-            Signature::PersonalSpace(PersonalSpace { exclude_target: true, ..Default::default() }),
-        );
-        l.insert("target-visible", Signature::Visibility(Visibility { max_range: 8.0, soft: 1.0 }));
+        for layer in crate::tasks::default_layers(crate::state::TaskKind::Follow) {
+            l.insert(layer.name, layer.signature);
+        }
         l
     }
 }

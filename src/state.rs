@@ -92,7 +92,22 @@ pub enum TaskKind {
     Avoid,
 }
 
+impl TaskKind {
+    /// The kind's name in lower case ("follow", "approach", "avoid").
+    pub fn name(self) -> &'static str {
+        match self {
+            TaskKind::Follow => "follow",
+            TaskKind::Approach => "approach",
+            TaskKind::Avoid => "avoid",
+        }
+    }
+}
+
 /// A task τ: a kind and the entity it is about.
+///
+/// In a set of tasks {τ(t)} one task is **primary**: the goal β is chosen for it (β faces its
+/// target); the others shape and crop A_E ([`crate::tasks`]). The primary task of a set is the
+/// one marked `primary`, else the first.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Task {
@@ -100,13 +115,34 @@ pub struct Task {
     pub kind: TaskKind,
     /// Id of the entity the task is about.
     pub target: String,
+    /// β is chosen for this task when several are active.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub primary: bool,
 }
 
 impl Task {
     /// A task about entity `target`.
     pub fn new(kind: TaskKind, target: impl Into<String>) -> Self {
-        Self { kind, target: target.into() }
+        Self { kind, target: target.into(), primary: false }
     }
+    /// The same task, marked primary.
+    pub fn primary(mut self) -> Self {
+        self.primary = true;
+        self
+    }
+    /// The task's id, `<kind>-<target>` ("follow-alice"): how layers and reports name it.
+    pub fn id(&self) -> String {
+        format!("{}-{}", self.kind.name(), self.target)
+    }
+    /// The same kind and target (whether primary or not).
+    pub fn same(&self, other: &Task) -> bool {
+        self.kind == other.kind && self.target == other.target
+    }
+}
+
+/// The primary task of a set: the first marked `primary`, else the first.
+pub fn primary_of(tasks: &[Task]) -> Option<&Task> {
+    tasks.iter().find(|t| t.primary).or_else(|| tasks.first())
 }
 
 /// Errors in a world state.
@@ -197,6 +233,10 @@ impl WorldState {
     /// The tasks τ(t).
     pub fn tasks(&self) -> &[Task] {
         &self.tasks
+    }
+    /// The primary task of τ(t) ([`primary_of`]): the one β is chosen for.
+    pub fn primary(&self) -> Option<&Task> {
+        primary_of(&self.tasks)
     }
     /// The entity with this id.
     pub fn entity(&self, id: &str) -> Option<&Entity> {

@@ -15,12 +15,14 @@
 //! | [`BearingSector`] | bearing around the target's heading (behind, beside, in front) | none |
 //! | [`PersonalSpace`] | 1 − proxemic cost of people (asymmetric Gaussian, speed-elongated) | disc |
 //! | [`Visibility`] | line of sight to the target within a range | disc |
+//! | [`KeepAway`] | away from the target and out of its way (avoid) | disc, 1 outside |
 //! | [`SemanticLabels`] | label → likelihood, keep-out labels → 0 | none |
 //! | [`Temporal`] | p(t) (or 1 − p(t)) of the area's FreMEn model at the world's time | none |
 //! | [`Learned`] | a fitted mixture's density of the follower's position given the target's pose | none |
 
 mod bearing;
 mod distance;
+mod keepaway;
 mod learned;
 mod proxemic;
 mod semantic;
@@ -29,6 +31,7 @@ mod visibility;
 
 pub use bearing::BearingSector;
 pub use distance::DistanceBand;
+pub use keepaway::KeepAway;
 pub use learned::Learned;
 pub use proxemic::PersonalSpace;
 pub use semantic::SemanticLabels;

@@ -13,7 +13,11 @@
 //!    (cropped or lethal), or the robot is more than `off_path` metres from its path; otherwise
 //!    the path is kept, cut to start where the robot is.
 //!
-//! The task is the first of τ(t); when it changes, β is chosen afresh.
+//! β is chosen for the primary task of τ(t) ([`WorldState::primary`]); when it changes, β is
+//! chosen afresh. A loop made [`Live::with_tasks`] composes the whole active set τ(t) at every
+//! tick ([`crate::tasks`]): when the set changes the configuration is rebuilt, and while it
+//! holds each layer is evaluated against its own task, so a moving bob recomputes only the
+//! layers that read bob.
 
 mod drive;
 
@@ -26,6 +30,7 @@ use crate::plan::{AStar, Lifelong, Path, PlanRequest};
 use crate::select::{Goal, NoGoal, Selector};
 use crate::space::{AreaId, Space};
 use crate::state::{Task, WorldState};
+use crate::tasks::TaskLayers;
 use std::time::Instant;
 
 /// How the loop keeps goals and paths.
@@ -79,8 +84,10 @@ pub struct StageTimes {
 pub struct Tick {
     /// The time t.
     pub t: f64,
-    /// The task the tick was for (the first of τ(t)), if any.
+    /// The task β is for (the primary one of τ(t)), if any.
     pub task: Option<Task>,
+    /// The active set τ(t) the maps composed.
+    pub tasks: Vec<Task>,
     /// β, or why there is none.
     pub goal: Result<Goal, NoGoal>,
     /// β is not the previous tick's β (or there was none).
@@ -100,6 +107,10 @@ pub struct Live<'a> {
     space: &'a dyn Space,
     cost: &'a [f32],
     config: Config,
+    /// Rebuilds `config` for each new active set (a loop made by [`Live::with_tasks`]).
+    recipe: Option<TaskLayers>,
+    /// The set `config` was built for.
+    set: Vec<Task>,
     params: LiveParams,
     maps: Maps,
     selector: Selector,
@@ -112,7 +123,8 @@ pub struct Live<'a> {
 }
 
 impl<'a> Live<'a> {
-    /// A loop over `space`, whose normalised cost map is `cost`.
+    /// A loop over `space`, whose normalised cost map is `cost`, with one configuration for
+    /// every tick (its unbound layers evaluated against the primary task of τ(t)).
     pub fn new(
         space: &'a dyn Space,
         cost: &'a [f32],
@@ -132,6 +144,8 @@ impl<'a> Live<'a> {
             space,
             cost,
             config,
+            recipe: None,
+            set: Vec::new(),
             params,
             maps: Maps::new(),
             selector: Selector::new(),
@@ -141,6 +155,20 @@ impl<'a> Live<'a> {
             goal: None,
             path: None,
         })
+    }
+
+    /// A loop that composes the active set τ(t) at every tick: the configuration for each new
+    /// set comes from `tasks` ([`TaskLayers::config_for`]).
+    pub fn with_tasks(
+        space: &'a dyn Space,
+        cost: &'a [f32],
+        tasks: TaskLayers,
+        params: LiveParams,
+    ) -> Result<Self, Error> {
+        tasks.validate()?;
+        let mut live = Self::new(space, cost, tasks.base.clone(), params)?;
+        live.recipe = Some(tasks);
+        Ok(live)
     }
 
     /// The maps of the last tick.
@@ -156,7 +184,7 @@ impl<'a> Live<'a> {
     pub fn tick(&mut self, state: &WorldState, robot: Pose2) -> Result<Tick, Error> {
         let t0 = Instant::now();
         let mut times = StageTimes::default();
-        let Some(task) = state.tasks().first().cloned() else {
+        let Some(task) = state.primary().cloned() else {
             self.task = None;
             let changed = self.goal.take().is_some();
             self.path = None;
@@ -164,6 +192,7 @@ impl<'a> Live<'a> {
             return Ok(Tick {
                 t: state.time(),
                 task: None,
+                tasks: Vec::new(),
                 goal: Err(NoGoal::Invalid("no task is active at this time".into())),
                 goal_changed: changed,
                 replanned: false,
@@ -172,6 +201,13 @@ impl<'a> Live<'a> {
                 times,
             });
         };
+        if let Some(recipe) = &self.recipe
+            && self.set != state.tasks()
+        {
+            self.config = recipe.config_for(state.tasks())?;
+            self.set = state.tasks().to_vec();
+            self.maps.reset();
+        }
         if self.task.as_ref() != Some(&task) {
             self.goal = None;
             self.path = None;
@@ -229,6 +265,7 @@ impl<'a> Live<'a> {
         Ok(Tick {
             t: state.time(),
             task: Some(task),
+            tasks: state.tasks().to_vec(),
             goal,
             goal_changed,
             replanned,

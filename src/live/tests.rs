@@ -63,6 +63,7 @@ proptest! {
         robot in (1.0f64..11.0, 1.0f64..7.0),
         product in proptest::bool::ANY,
         fixed in proptest::bool::ANY,
+        avoid_bob in proptest::bool::ANY,
     ) {
         let g = room();
         let cost = costmap(&g, &Inflation::new(0.15, 0.5, 8.0).unwrap());
@@ -70,12 +71,24 @@ proptest! {
             pts.iter().enumerate().map(|(k, &(x, y))| (k as f64 * dt, x, y)).collect()
         };
         let actors = vec![walker("alice", &keys(&alice, 2.0)), walker("bob", &keys(&bob, 3.0))];
-        let tasks = vec![TaskWindow { task: Task::new(TaskKind::Follow, "alice"), from: None, to: None }];
+        let mut tasks = vec![TaskWindow { task: Task::new(TaskKind::Follow, "alice"), from: None, to: None }];
+        if avoid_bob {
+            // The set changes at 3 s: from then on, follow alice while avoiding bob.
+            tasks.push(TaskWindow { task: Task::new(TaskKind::Avoid, "bob"), from: Some(3.0), to: None });
+        }
         let timeline = Timeline::new(actors, tasks).unwrap();
         let phi = if product { Phi::Product } else { Phi::WeightedGeometricMean(vec![1.0, 0.5, 1.0, 1.0]) };
         let config = following(phi);
-        let mut inc = Live::new(&g, &cost, config.clone(), LiveParams::default()).unwrap();
-        let mut full = Live::new(&g, &cost, config, LiveParams { full: true, ..LiveParams::default() }).unwrap();
+        let full_params = LiveParams { full: true, ..LiveParams::default() };
+        let (mut inc, mut full) = if avoid_bob {
+            let tl = crate::tasks::TaskLayers::new(config);
+            (
+                Live::with_tasks(&g, &cost, tl.clone(), LiveParams::default()).unwrap(),
+                Live::with_tasks(&g, &cost, tl, full_params).unwrap(),
+            )
+        } else {
+            (Live::new(&g, &cost, config.clone(), LiveParams::default()).unwrap(), Live::new(&g, &cost, config, full_params).unwrap())
+        };
         let mut pose = Pose2::new(robot.0, robot.1, 0.0);
         if g.locate(pose.position()).is_some_and(|a| !g.passable(a)) {
             pose = Pose2::new(5.0, 6.5, 0.0);
@@ -101,6 +114,37 @@ proptest! {
             }
         }
         prop_assert!(partial > 10, "most ticks are incremental ({partial} of 25)");
+    }
+}
+
+/// Following a still alice while avoiding a walking bob: after the first tick only the layers
+/// that read bob (his keep-away zone, and the personal space of everyone but alice) are
+/// evaluated again, and β stays out of bob's zone.
+#[test]
+fn a_moving_bob_recomputes_only_the_layers_that_read_him() {
+    let g = room();
+    let cost = costmap(&g, &Inflation::new(0.15, 0.5, 8.0).unwrap());
+    let alice =
+        Actor { entity: Entity::new("alice", EntityKind::Person, Pose2::new(3.0, 4.0, 0.0)), track: None };
+    let actors = vec![alice, walker("bob", &[(0.0, 9.0, 2.0), (10.0, 9.0, 6.0)])];
+    let tasks = vec![
+        TaskWindow { task: Task::new(TaskKind::Follow, "alice"), from: None, to: None },
+        TaskWindow { task: Task::new(TaskKind::Avoid, "bob"), from: None, to: None },
+    ];
+    let timeline = Timeline::new(actors, tasks).unwrap();
+    let tl = crate::tasks::TaskLayers::new(following(Phi::Product));
+    let mut live = Live::with_tasks(&g, &cost, tl, LiveParams::default()).unwrap();
+    let robot = Pose2::new(1.0, 1.0, 0.0);
+    let first = live.tick(&timeline.at(0.0).unwrap(), robot).unwrap();
+    assert_eq!(first.stats.layers_changed, 5, "every layer on the first tick");
+    assert_eq!(first.tasks.len(), 2);
+    for k in 1..10 {
+        let s = timeline.at(k as f64).unwrap();
+        let tick = live.tick(&s, robot).unwrap();
+        assert_eq!(tick.stats.layers_changed, 2, "tick {k}: bob's keep-away and the personal space");
+        let bob = s.entity("bob").unwrap().pose.position();
+        let goal = tick.goal.expect("a goal");
+        assert!(goal.pose.position().dist(bob) > 1.2, "tick {k}: β {goal:?} inside bob's zone");
     }
 }
 

@@ -156,8 +156,8 @@ impl Maps {
         self.has_roi = false;
     }
 
-    /// Brings the maps to `state` for `task`. `full` recomputes every map over every area, as
-    /// a first tick does.
+    /// Brings the maps to `state` for `task` (the task of every layer not bound to one of its
+    /// own). `full` recomputes every map over every area, as a first tick does.
     pub fn update(
         &mut self,
         config: &Config,
@@ -175,9 +175,11 @@ impl Maps {
         if first || full {
             self.initialise(config, space, cost);
         }
-        let ctx = Context { space, state, task };
-        let mut evaluators: Vec<Box<dyn Evaluator + '_>> =
-            config.layers.iter().map(|l| l.affordance.prepare(&ctx)).collect::<Result<_, _>>()?;
+        let mut evaluators: Vec<Box<dyn Evaluator + '_>> = config
+            .layers
+            .iter()
+            .map(|l| l.affordance.prepare(&Context { space, state, task: l.task_or(task) }))
+            .collect::<Result<_, _>>()?;
         let mut stats = UpdateStats::default();
         // The region of interest: the smallest zero-outside support of an absorbing input.
         let roi_disc = evaluators

@@ -1,13 +1,17 @@
 //! One tick of a STAM: from s_E(t) and τ to a goal and a path.
 //!
 //! ```text
-//! for each layer i:  A_E^i = f_i(E, s_E(t), τ)        (windowed where the support allows)
+//! for each layer i:  A_E^i = f_i(E, s_E(t), τ_i)      (windowed where the support allows)
 //! A_E  = φ(A_E^1 … A_E^a)
 //! m    = λ(1 − cost) + (1 − λ)·A_E
 //! crop = lethal cost, or any layer below its crop threshold
 //! β    = select(B′ ⊂ areas of A_E ≥ threshold, reachable, not cropped)
 //! path = A*(robot → β, maximising m, never entering crop)
 //! ```
+//!
+//! Each layer is evaluated against its own task τ_i ([`Layer::task`]), or, unbound, against the
+//! task the tick is for (the primary one: β is chosen for it). A set of tasks becomes one
+//! configuration through [`crate::tasks`].
 //!
 //! The maps are kept in [`Maps`] (`maps.rs`), which recomputes only what a new state can
 //! change and only where A_E can be positive; [`Stam`] starts them afresh at every call, the
@@ -40,17 +44,29 @@ pub struct Layer {
     /// Areas where this layer is below the threshold are cropped out: never a goal, never on
     /// a path (a constraint affordance). `None`: the layer only scores.
     pub crop_below: Option<f32>,
+    /// The task τ_i this layer is evaluated against (f^{τ_i}_{E,θ(i)}); `None`: the task the
+    /// tick is for.
+    pub task: Option<Task>,
 }
 
 impl Layer {
     /// A scoring layer.
     pub fn new(name: impl Into<String>, affordance: impl Affordance + 'static) -> Self {
-        Self { name: name.into(), affordance: Arc::new(affordance), crop_below: None }
+        Self { name: name.into(), affordance: Arc::new(affordance), crop_below: None, task: None }
     }
     /// The same layer as a constraint, cropping where it is below `threshold`.
     pub fn crop_below(mut self, threshold: f32) -> Self {
         self.crop_below = Some(threshold);
         self
+    }
+    /// The same layer bound to `task`: evaluated against it whatever task the tick is for.
+    pub fn for_task(mut self, task: Task) -> Self {
+        self.task = Some(task);
+        self
+    }
+    /// The task this layer is evaluated against when the tick is for `primary`.
+    pub fn task_or<'a>(&'a self, primary: &'a Task) -> &'a Task {
+        self.task.as_ref().unwrap_or(primary)
     }
 }
 
@@ -234,10 +250,10 @@ impl Stam {
             Err(_) => None,
         };
         // Every A_E^i in full: the maps kept only what φ needed.
-        let ctx = crate::affordance::Context { space, state, task };
         let mut layers = Vec::with_capacity(self.config.layers.len());
         for (layer, (name, m)) in self.config.layers.iter().zip(self.layer_maps()) {
             let full = if m.iter().any(|v| v.is_nan()) {
+                let ctx = crate::affordance::Context { space, state, task: layer.task_or(task) };
                 crate::affordance::evaluate(&*layer.affordance, &ctx)?
             } else {
                 m.clone()
@@ -282,19 +298,15 @@ pub(crate) fn choose(
 
 /// The following STAM of [`Library::following`](crate::library::Library::following): distance
 /// band × behind × personal space (cropping below 0.3) × visibility, combined by a weighted
-/// geometric mean (the bearing at half weight).
+/// geometric mean (the bearing at half weight): the defaults of a Follow task
+/// ([`crate::tasks::default_layers`]), unbound.
 pub fn following_config() -> Config {
-    let mut layers = Vec::new();
-    let mut weights = Vec::new();
-    for (name, signature) in crate::library::Library::following().signatures {
-        let layer = Layer::new(name.as_str(), signature);
-        let (layer, w) = match name.as_str() {
-            "personal-space" => (layer.crop_below(0.3), 1.0),
-            "follow-behind" => (layer, 0.5),
-            _ => (layer, 1.0),
-        };
+    let (mut layers, mut weights) = (Vec::new(), Vec::new());
+    for l in crate::tasks::default_layers(crate::state::TaskKind::Follow) {
+        let mut layer = Layer::new(l.name, l.signature);
+        layer.crop_below = l.crop_below;
         layers.push(layer);
-        weights.push(w);
+        weights.push(l.weight);
     }
     let mut c = Config::new(layers);
     c.phi = Phi::WeightedGeometricMean(weights);

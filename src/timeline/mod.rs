@@ -196,9 +196,10 @@ pub struct TaskWindow {
 }
 
 impl TaskWindow {
-    /// Whether the window holds t.
+    /// Whether the window holds t: from ≤ t < to, so that one task's window can end where the
+    /// next one's begins without the two being active together.
     pub fn active(&self, t: f64) -> bool {
-        self.from.is_none_or(|a| t >= a) && self.to.is_none_or(|b| t <= b)
+        self.from.is_none_or(|a| t >= a) && self.to.is_none_or(|b| t < b)
     }
 }
 

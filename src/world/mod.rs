@@ -10,6 +10,7 @@
 pub mod schema;
 
 use crate::Error;
+use crate::compose::Phi;
 use crate::costmap::Inflation;
 use crate::formats::FormatError;
 use crate::geom::Pose2;
@@ -17,6 +18,7 @@ use crate::map::AreaMap;
 use crate::pipeline::{Config, Layer};
 use crate::space::{GridSpace, RoomSpace, Space, TopoSpace, rooms_from_grid, topo_from_grid};
 use crate::state::{Entity, Task, WorldState};
+use crate::tasks::{TaskLayer, TaskLayers};
 use crate::timeline::{Actor, TaskWindow, Timeline, TimelineError, Track};
 use schema::{SpaceSpec, WorldFile};
 use std::path::{Path, PathBuf};
@@ -67,8 +69,11 @@ pub struct World {
     pub timeline: Timeline,
     /// The world's `time`, seconds.
     pub time: f64,
-    /// The STAM configuration.
+    /// The STAM configuration for the tasks active at `time` (see [`World::task_layers`] for
+    /// any other set).
     pub config: Config,
+    /// The layers of every task and how a set of them composes ([`crate::tasks`]).
+    pub task_layers: TaskLayers,
     /// Per space: the edge models of a topological space and its closing threshold.
     pub edge_models: Vec<Option<(Arc<crate::temporal::ModelSet>, f64)>>,
 }
@@ -349,7 +354,11 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
     let windows: Vec<TaskWindow> = w
         .tasks
         .iter()
-        .map(|t| TaskWindow { task: Task::new(t.kind, t.target.clone()), from: t.from, to: t.to })
+        .map(|t| TaskWindow {
+            task: Task { primary: t.primary, ..Task::new(t.kind, t.target.clone()) },
+            from: t.from,
+            to: t.to,
+        })
         .collect();
     let timeline = Timeline::new(actors, windows).map_err(|e| {
         let needle = match &e {
@@ -374,43 +383,8 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
     for (n, s) in &library {
         s.validate().map_err(|e| at(&format!("\"{n}\""), format!("signature '{n}': {e}")))?;
     }
-    let mut layers = Vec::new();
-    for l in &w.layers {
-        let s = library.get(&l.signature).ok_or_else(|| {
-            let known: Vec<&str> = library.keys().map(String::as_str).collect();
-            at(
-                &format!("signature: \"{}\"", l.signature),
-                format!(
-                    "layer names unknown signature '{}' (the library has: {})",
-                    l.signature,
-                    known.join(", ")
-                ),
-            )
-        })?;
-        let mut layer = Layer::new(l.signature.clone(), s.clone());
-        layer.crop_below = l.crop_below;
-        layers.push(layer);
-    }
-    if layers.is_empty() {
-        return Err(at("layers", "a world needs at least one layer".into()));
-    }
-    let config = Config {
-        layers,
-        phi: w.phi.clone(),
-        unknown: 0.0,
-        lambda: w.lambda,
-        select: w.select,
-        gain_weight: w.gain_weight,
-    };
-    config.validate().map_err(|e: Error| {
-        let needle = match &e {
-            Error::Gain(_) => "lambda",
-            Error::Compose(_) => "phi",
-            Error::Param(p) if p.of == "selection" => "select",
-            _ => "layers",
-        };
-        at(needle, e.to_string())
-    })?;
+    let task_layers = task_layers(&w, &library, timeline.tasks(), &at)?;
+    let config = task_layers.config_for(state.tasks()).map_err(|e| at("tasks", e.to_string()))?;
     // The robot must start on every representation.
     for (n, b, _) in &spaces {
         if b.space().locate(r.pose.position()).is_none() {
@@ -432,8 +406,211 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
         timeline,
         time: w.time,
         config,
+        task_layers,
         edge_models,
     })
+}
+
+/// An error at the first occurrence of a needle.
+type At<'a> = dyn Fn(&str, String) -> FormatError + 'a;
+
+/// The layers of every task and φ, λ and the selection: unbound `layers` are the primary
+/// task's, bound ones (and a task's own `layers`) that task's; every task active together with
+/// another over an interval needs exactly one primary among them.
+fn task_layers(
+    w: &WorldFile,
+    library: &std::collections::BTreeMap<String, crate::library::Signature>,
+    windows: &[TaskWindow],
+    at: &At,
+) -> Result<TaskLayers, FormatError> {
+    let known: Vec<&str> = library.keys().map(String::as_str).collect();
+    let signature = |l: &schema::LayerSpec| {
+        library.get(&l.signature).cloned().ok_or_else(|| {
+            at(
+                &format!("signature: \"{}\"", l.signature),
+                format!(
+                    "layer names unknown signature '{}' (the library has: {})",
+                    l.signature,
+                    if known.is_empty() { "nothing".to_string() } else { known.join(", ") }
+                ),
+            )
+        })
+    };
+    let ids: Vec<String> = windows.iter().map(|t| t.task.id()).collect();
+    for (i, id) in ids.iter().enumerate() {
+        if ids[..i].contains(id) {
+            return Err(at(
+                &format!("target: \"{}\"", windows[i].task.target),
+                format!("two tasks are '{id}'"),
+            ));
+        }
+    }
+    // Unbound world layers: the one-task form, weighted by `phi` or by their own weights.
+    let unbound: Vec<&schema::LayerSpec> = w.layers.iter().filter(|l| l.task.is_none()).collect();
+    let phi = w.phi.clone().unwrap_or(if unbound.is_empty() {
+        Phi::WeightedGeometricMean(Vec::new())
+    } else {
+        Phi::Product
+    });
+    let phi_weights = matches!(&phi, Phi::WeightedSum(v) | Phi::WeightedGeometricMean(v) if !v.is_empty());
+    let mut weights = Vec::new();
+    let mut layers = Vec::new();
+    for l in &unbound {
+        if phi_weights && l.weight.is_some() {
+            return Err(at(
+                "weight",
+                format!("layer '{}': give weights in `phi` or on the layers, not both", l.signature),
+            ));
+        }
+        let mut layer = Layer::new(l.signature.clone(), signature(l)?);
+        layer.crop_below = l.crop_below;
+        layers.push(layer);
+        weights.push(l.weight.unwrap_or(1.0));
+    }
+    let phi = if phi_weights { phi } else { phi.reweighted(weights) };
+    let base =
+        Config { layers, phi, unknown: 0.0, lambda: w.lambda, select: w.select, gain_weight: w.gain_weight };
+    base.validate().map_err(|e: Error| {
+        let needle = match &e {
+            Error::Gain(_) => "lambda",
+            Error::Compose(_) => "phi",
+            Error::Param(p) if p.of == "selection" => "select",
+            _ => "layers",
+        };
+        at(needle, e.to_string())
+    })?;
+    let task_layer = |l: &schema::LayerSpec| -> Result<TaskLayer, FormatError> {
+        let weight = l.weight.unwrap_or(1.0);
+        if !(weight.is_finite() && weight >= 0.0) {
+            return Err(at(
+                "weight",
+                format!("layer '{}': weight must be finite and ≥ 0, got {weight}", l.signature),
+            ));
+        }
+        Ok(TaskLayer {
+            name: l.signature.clone(),
+            signature: signature(l)?,
+            weight,
+            crop_below: l.crop_below,
+        })
+    };
+    let mut own: Vec<(Task, Vec<TaskLayer>)> = Vec::new();
+    for (spec, window) in w.tasks.iter().zip(windows) {
+        if let Some(list) = &spec.layers {
+            if list.is_empty() {
+                return Err(at(
+                    "layers",
+                    format!(
+                        "task '{}' has no layers (leave `layers` out for its kind's defaults)",
+                        window.task.id()
+                    ),
+                ));
+            }
+            if let Some(l) = list.iter().find(|l| l.task.is_some()) {
+                return Err(at(
+                    "task:",
+                    format!("layer '{}' is inside a task already: leave out its `task`", l.signature),
+                ));
+            }
+            own.push((window.task.clone(), list.iter().map(task_layer).collect::<Result<_, _>>()?));
+        }
+    }
+    for l in w.layers.iter().filter(|l| l.task.is_some()) {
+        let id = l.task.as_deref().unwrap_or_default();
+        let Some(window) = windows.iter().find(|t| t.task.id() == id) else {
+            return Err(at(
+                &format!("\"{id}\""),
+                format!(
+                    "layer '{}' is bound to task '{id}', which the world does not have (its tasks: {})",
+                    l.signature,
+                    ids.join(", ")
+                ),
+            ));
+        };
+        let layer = task_layer(l)?;
+        match own.iter_mut().find(|(t, _)| t.same(&window.task)) {
+            Some((_, list)) => list.push(layer),
+            None => own.push((window.task.clone(), vec![layer])),
+        }
+    }
+    let primaries = check_primaries(windows, at)?;
+    // An avoid task that takes the shared layers must not be made of a distance band, which
+    // scores only areas near its target: it would go to the person it should avoid.
+    for window in windows.iter().filter(|w| w.task.kind == crate::state::TaskKind::Avoid) {
+        let t = &window.task;
+        let mine: Vec<&schema::LayerSpec> = match own.iter().find(|(o, _)| o.same(t)) {
+            Some(_) => w
+                .tasks
+                .iter()
+                .zip(windows)
+                .filter(|(_, win)| win.task.same(t))
+                .flat_map(|(spec, _)| spec.layers.iter().flatten())
+                .chain(w.layers.iter().filter(|l| l.task.as_deref() == Some(t.id().as_str())))
+                .collect(),
+            None if primaries.iter().any(|p| p.same(t)) => unbound.clone(),
+            None => Vec::new(),
+        };
+        if let Some(l) = mine
+            .iter()
+            .find(|l| matches!(library.get(&l.signature), Some(crate::library::Signature::DistanceBand(_))))
+        {
+            return Err(at(
+                &format!("target: \"{}\"", t.target),
+                format!(
+                    "task '{}' would take layer '{}', a DistanceBand that scores only areas near '{}': an avoid \
+                     task made of it goes to the person; give the task `layers` of its own (e.g. a KeepAway), \
+                     or leave out the world's `layers` for the defaults of Avoid",
+                    t.id(),
+                    l.signature,
+                    t.target
+                ),
+            ));
+        }
+    }
+    Ok(TaskLayers { base, own })
+}
+
+/// Tasks active together need exactly one primary among them. Windows are half open
+/// ([`TaskWindow::active`]), so the sets change only at window bounds: the midpoints between
+/// bounds, and a time before and after them all, see every set.
+/// Returns the tasks that are primary in some set.
+fn check_primaries(windows: &[TaskWindow], at: &At) -> Result<Vec<Task>, FormatError> {
+    let mut bounds: Vec<f64> = windows.iter().flat_map(|w| w.from.into_iter().chain(w.to)).collect();
+    bounds.sort_by(f64::total_cmp);
+    bounds.dedup();
+    let mut probes: Vec<f64> = bounds.windows(2).map(|b| b[0] + (b[1] - b[0]) / 2.0).collect();
+    match (bounds.first(), bounds.last()) {
+        (Some(&a), Some(&b)) => probes.extend([a - 1.0, b + 1.0]),
+        _ => probes.push(0.0),
+    }
+    let mut ever = Vec::new();
+    for t in probes {
+        let active: Vec<&Task> = windows.iter().filter(|w| w.active(t)).map(|w| &w.task).collect();
+        let primaries = active.iter().filter(|t| t.primary).count();
+        if active.len() < 2 || primaries == 1 {
+            if let Some(p) = active.iter().find(|t| t.primary).or(active.first()) {
+                ever.push((*p).clone());
+            }
+            continue;
+        }
+        let names: Vec<String> = active.iter().map(|t| format!("'{}'", t.id())).collect();
+        let when = if t.is_finite() { format!(" (at t = {t} s, for one)") } else { String::new() };
+        return Err(if primaries == 0 {
+            at(
+                "tasks",
+                format!(
+                    "tasks {} are active together{when} but none is marked `primary: true`: mark the one the goal is for",
+                    names.join(", ")
+                ),
+            )
+        } else {
+            at(
+                "primary",
+                format!("tasks {} are active together{when} and more than one is primary", names.join(", ")),
+            )
+        });
+    }
+    Ok(ever)
 }
 
 impl World {
@@ -444,6 +621,7 @@ impl World {
             return Err(Error::Parameter(format!("the world time must be finite, got {t}")));
         }
         self.state = self.timeline.at(t).map_err(|e| Error::Parameter(e.to_string()))?;
+        self.config = self.task_layers.config_for(self.state.tasks())?;
         for ((_, built, _), models) in self.spaces.iter_mut().zip(&self.edge_models) {
             if let (Built::Topo(topo), Some((set, block))) = (built, models) {
                 topo.apply_edge_models(set, t, *block).map_err(|e| Error::Parameter(e.to_string()))?;
@@ -453,11 +631,16 @@ impl World {
         Ok(())
     }
 
-    /// One tick of the STAM for `task` over space `index`.
-    pub fn tick(&self, index: usize, task: &Task) -> Result<crate::pipeline::Outcome, Error> {
+    /// One tick of the STAM over space `index` for the tasks active at the world's time: one
+    /// A_E for the whole set, β for its primary task.
+    pub fn tick(&self, index: usize) -> Result<crate::pipeline::Outcome, Error> {
         let (_, built, cost) = self.spaces.get(index).ok_or_else(|| {
             Error::Parameter(format!("the world has {} spaces, not {}", self.spaces.len(), index + 1))
         })?;
+        let task = self
+            .state
+            .primary()
+            .ok_or_else(|| Error::Parameter(format!("no task is active at t = {} s", self.time)))?;
         let mut stam = crate::pipeline::Stam::new(self.config.clone())?;
         stam.tick(built.space(), cost, &self.state, task, self.robot)
     }

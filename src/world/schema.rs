@@ -33,15 +33,19 @@ pub struct WorldFile {
     /// each id becomes a person moving along its track.
     #[serde(default)]
     pub track_files: Vec<String>,
-    /// The tasks τ(t), each with an optional time window.
+    /// The tasks τ(t), each with an optional time window and its own layers.
     pub tasks: Vec<TaskSpec>,
     /// The a-module: named signatures θ.
-    pub library: BTreeMap<String, Signature>,
-    /// The affordances A_E^i, by signature name.
-    pub layers: Vec<LayerSpec>,
-    /// φ.
     #[serde(default)]
-    pub phi: Phi,
+    pub library: BTreeMap<String, Signature>,
+    /// The affordances A_E^i, by signature name: unbound, the primary task's (the one-task
+    /// form); with `task`, that task's.
+    #[serde(default)]
+    pub layers: Vec<LayerSpec>,
+    /// φ (default: the product with unbound `layers`, else a weighted geometric mean of the
+    /// layers' weights).
+    #[serde(default)]
+    pub phi: Option<Phi>,
     /// λ of the gain map.
     #[serde(default = "default_lambda")]
     pub lambda: f64,
@@ -287,7 +291,7 @@ pub struct TrackSpec {
     pub hold: bool,
 }
 
-/// A task with its time window.
+/// A task with its time window and its layers.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TaskSpec {
@@ -295,6 +299,13 @@ pub struct TaskSpec {
     pub kind: TaskKind,
     /// Id of the entity.
     pub target: String,
+    /// β is chosen for this task when several are active at once.
+    #[serde(default)]
+    pub primary: bool,
+    /// The task's own layers (default: the world's unbound `layers` when it is primary, else
+    /// its kind's defaults, [`crate::tasks::default_layers`]).
+    #[serde(default)]
+    pub layers: Option<Vec<LayerSpec>>,
     /// Active from this time on, seconds (default: always).
     #[serde(default)]
     pub from: Option<f64>,
@@ -375,4 +386,11 @@ pub struct LayerSpec {
     /// Crop areas where the layer is below this.
     #[serde(default)]
     pub crop_below: Option<f32>,
+    /// Its weight in a weighted φ (default 1; for unbound world layers, or `phi`'s list).
+    #[serde(default)]
+    pub weight: Option<f64>,
+    /// In the world's `layers`: the id of the task it belongs to (`<kind>-<target>`, e.g.
+    /// "avoid-bob").
+    #[serde(default)]
+    pub task: Option<String>,
 }

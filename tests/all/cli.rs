@@ -226,7 +226,7 @@ fn run_writes_a_ros2_bag_that_reads_back() {
     assert_eq!(grids.len(), 1);
     let g = &grids[0];
     let w = stam::world::load(&world).expect("world");
-    let o = w.tick(0, &w.state.tasks()[0]).expect("tick");
+    let o = w.tick(0).expect("tick");
     assert_eq!((g.info.width, g.info.height), (100, 60));
     assert_eq!(g.header.frame_id, "map");
     assert_eq!(g.data.len(), o.composed.len());

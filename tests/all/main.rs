@@ -11,6 +11,7 @@ mod rooms;
 mod rosmaps;
 mod scenes;
 mod shared_worlds;
+mod tasks;
 mod temporal;
 mod worlds;
 

@@ -139,8 +139,8 @@ fn pictures_render_on_every_representation() {
         }
     }
     // apartment: grid, graph, rooms × (composed, gain) + one side by side;
-    // hospital: 2 tasks × (composed, gain) + one side by side each.
-    assert_eq!(pngs, 13);
+    // hospital: the follow task × (composed, gain) + one side by side.
+    assert_eq!(pngs, 10);
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -282,15 +282,46 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 .iter()
                 .map(|(n, b, _)| format!("{n} ({}, {} areas)", b.space().kind(), b.space().len()))
                 .collect();
+            let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
             say!(
-                "{}: world '{}' is valid: {}; {} entities, {} tasks, {} layers",
+                "{}: world '{}' is valid: {}; {}, {}",
                 world.display(),
                 w.name,
                 spaces.join(", "),
-                w.state.entities().len(),
-                w.tasks.len(),
-                w.config.layers.len()
+                plural(w.state.entities().len(), "entity", "entities"),
+                plural(w.tasks.len(), "task", "tasks"),
             )?;
+            for window in w.timeline.tasks() {
+                let t = &window.task;
+                // The layers it brings, in the set of tasks active with it at its start.
+                let at = window.from.unwrap_or(w.time);
+                let active = w.timeline.at(at).map(|s| s.tasks().to_vec()).unwrap_or_default();
+                let set = if active.iter().any(|a| a.same(t)) { active } else { vec![t.clone()] };
+                let primary = stam::state::primary_of(&set).is_some_and(|p| p.same(t));
+                let config = w.task_layers.config_for(&set).map_err(bad)?;
+                let names: Vec<&str> = config
+                    .layers
+                    .iter()
+                    .filter(|l| l.task.as_ref().is_none_or(|lt| lt.same(t)))
+                    .map(|l| l.name.strip_prefix(&format!("{}/", t.id())).unwrap_or(&l.name))
+                    .collect();
+                let window = match (window.from, window.to) {
+                    (None, None) => "always".to_string(),
+                    (a, b) => format!(
+                        "from {} to {}",
+                        a.map_or("the start".into(), |v| format!("{v} s")),
+                        b.map_or("the end".into(), |v| format!("{v} s"))
+                    ),
+                };
+                let role = if primary && set.len() > 1 { ", primary" } else { "" };
+                say!(
+                    "  task {} ({window}{role}): {} from {}",
+                    t.id(),
+                    plural(names.len(), "layer", "layers"),
+                    w.task_layers.source(t, primary)
+                )?;
+                say!("    {}", names.join(", "))?;
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Run { world, out, time, bag, json } => {

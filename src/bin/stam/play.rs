@@ -56,7 +56,8 @@ fn line(tick: &Tick, areas: usize) -> serde_json::Value {
     };
     serde_json::json!({
         "t": tick.t,
-        "task": tick.task.as_ref().map(|t| serde_json::json!({ "kind": format!("{:?}", t.kind), "target": t.target })),
+        "task": tick.task.as_ref().map(|t| serde_json::json!({ "id": t.id(), "kind": format!("{:?}", t.kind), "target": t.target })),
+        "tasks": tick.tasks.iter().map(|t| t.id()).collect::<Vec<_>>(),
         "goal": goal,
         "reason": tick.goal.as_ref().err().map(|e| e.to_string()),
         "goal_changed": tick.goal_changed,
@@ -93,7 +94,7 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
     params.validate().map_err(bad)?;
     let (space_name, built, cost) = &w.spaces[0];
     let space = built.space();
-    let mut live = Live::new(space, cost, w.config.clone(), params).map_err(bad)?;
+    let mut live = Live::with_tasks(space, cost, w.task_layers.clone(), params).map_err(bad)?;
     let dt = 1.0 / a.rate;
     let ticks = ((to - from) * a.rate + 1e-9).floor() as usize + 1;
     if let Some(dir) = &a.out {
@@ -143,11 +144,8 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
             say!("{}", line(&tick, space.len()))?;
         }
         if let (Some(b), Some(g)) = (bag.as_mut(), &grid) {
-            use stam::formats::bag::topic_part;
             let root = match &tick.task {
-                Some(task) => {
-                    format!("/stam/{}_{}", topic_part(&format!("{:?}", task.kind)), topic_part(&task.target))
-                }
+                Some(task) => crate::run::task_topic(task),
                 None => "/stam/idle".to_string(),
             };
             if k == 0 {
@@ -160,7 +158,8 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
                 b.pose(&format!("{root}/goal"), t, goal.pose)?;
             }
             if let Some(p) = &tick.path {
-                b.path(&format!("{root}/path"), t, &crate::run::path_poses(space, &p.areas))?;
+                let heading = tick.goal.as_ref().ok().map(|g| g.pose.heading);
+                b.path(&format!("{root}/path"), t, &crate::run::path_poses(space, &p.areas, heading))?;
             }
         }
         if let Some(anim) = anim.as_mut()
@@ -173,7 +172,8 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
                 goal: tick.goal.as_ref().ok().map(|g| g.pose),
                 path: &path,
             };
-            let title = format!("{} — A_E at t = {t:.1} s ({space_name})", w.name);
+            let set: Vec<String> = tick.tasks.iter().map(|t| t.id()).collect();
+            let title = format!("{} — A_E of {{{}}} at t = {t:.1} s ({space_name})", w.name, set.join(", "));
             let panel = stam::render::Panel {
                 title: &title,
                 built,

@@ -4,62 +4,120 @@ use crate::{bad, bad_at};
 use anyhow::Result;
 use std::process::ExitCode;
 
-/// One task on one space, as reported.
+/// The task a layer of the world's configuration is evaluated against, and its name without
+/// the `<task id>/` that a set puts before it.
+fn layer_task<'a>(
+    w: &'a stam::world::World,
+    i: usize,
+    primary: &'a stam::state::Task,
+) -> (&'a stam::state::Task, &'a str) {
+    let layer = &w.config.layers[i];
+    let task = layer.task_or(primary);
+    let name = layer.name.strip_prefix(&format!("{}/", task.id())).unwrap_or(&layer.name);
+    (task, name)
+}
+
+/// The set τ(t) as reported: each task, whether β is for it, and where its layers come from.
+fn tasks_json(w: &stam::world::World, primary: &stam::state::Task) -> Vec<serde_json::Value> {
+    w.state
+        .tasks()
+        .iter()
+        .map(|t| {
+            let is_primary = t.same(primary);
+            let layers: Vec<&str> = (0..w.config.layers.len())
+                .map(|i| layer_task(w, i, primary))
+                .filter(|(lt, _)| lt.same(t))
+                .map(|(_, n)| n)
+                .collect();
+            serde_json::json!({
+                "id": t.id(), "kind": format!("{:?}", t.kind), "target": t.target, "primary": is_primary,
+                "layers": layers, "layers_from": w.task_layers.source(t, is_primary),
+            })
+        })
+        .collect()
+}
+
+/// The composed set on one space, as reported.
 fn report(
     w: &stam::world::World,
     index: usize,
-    task: &stam::state::Task,
+    primary: &stam::state::Task,
 ) -> Result<(serde_json::Value, stam::pipeline::Outcome)> {
     let t0 = std::time::Instant::now();
-    let out = w.tick(index, task)?;
+    let out = w.tick(index)?;
     let ms = t0.elapsed().as_secs_f64() * 1e3;
     let (name, built, _) = &w.spaces[index];
     let space = built.space();
     let affordances: Vec<serde_json::Value> = out
         .layers
         .iter()
-        .map(|(n, m)| {
+        .enumerate()
+        .map(|(i, (_, m))| {
             let s = m.summary();
-            serde_json::json!({ "name": n, "min": s.min, "max": s.max, "mean": s.mean })
+            let (task, n) = layer_task(w, i, primary);
+            serde_json::json!({ "name": n, "task": task.id(), "min": s.min, "max": s.max, "mean": s.mean })
         })
         .chain(std::iter::once({
             let s = out.composed.summary();
             serde_json::json!({ "name": "composed", "min": s.min, "max": s.max, "mean": s.mean })
         }))
         .collect();
-    let target = w.state.entity(&task.target).map(|e| e.pose.position());
+    let target = w.state.entity(&primary.target).map(|e| e.pose.position());
     let goal = match &out.goal {
-        Ok(g) => serde_json::json!({
-            "x": g.pose.x, "y": g.pose.y, "heading": g.pose.heading, "area": g.area,
-            "gain": g.gain, "likelihood": g.likelihood, "admissible": g.admissible,
-            "distance_to_target": target.map(|t| t.dist(g.pose.position())),
-        }),
+        Ok(g) => {
+            let to_targets: serde_json::Map<String, serde_json::Value> = w
+                .state
+                .tasks()
+                .iter()
+                .filter_map(|t| {
+                    w.state
+                        .entity(&t.target)
+                        .map(|e| (t.id(), e.pose.position().dist(g.pose.position()).into()))
+                })
+                .collect();
+            serde_json::json!({
+                "x": g.pose.x, "y": g.pose.y, "heading": g.pose.heading, "area": g.area,
+                "gain": g.gain, "likelihood": g.likelihood, "admissible": g.admissible,
+                "distance_to_target": target.map(|t| t.dist(g.pose.position())),
+                "distance_to_task_targets": to_targets,
+            })
+        }
         Err(why) => serde_json::json!({ "none": why.to_string() }),
     };
-    let path = out.path.as_ref().map(
-        |p| serde_json::json!({ "length": p.length, "mean_gain": p.mean_gain(&out.gain), "areas": p.areas }),
-    );
+    let heading = out.goal.as_ref().ok().map(|g| g.pose.heading);
+    let path = out.path.as_ref().map(|p| {
+        let poses: Vec<[f64; 3]> = path_poses(space, &p.areas, heading).iter().map(|q| [q.x, q.y, q.heading]).collect();
+        serde_json::json!({ "length": p.length, "mean_gain": p.mean_gain(&out.gain), "areas": p.areas, "poses": poses })
+    });
     let v = serde_json::json!({
         "space": name, "kind": space.kind(), "areas": space.len(),
-        "task": { "kind": format!("{:?}", task.kind), "target": task.target },
+        "task": { "id": primary.id(), "kind": format!("{:?}", primary.kind), "target": primary.target },
+        "tasks": tasks_json(w, primary),
         "goal": goal, "path": path, "affordances": affordances, "ms": ms,
     });
     Ok((v, out))
 }
 
-/// One tick's maps, goal and path into the bag, under `/stam/<kind>_<target>/…`.
+/// One tick's maps, goal and path into the bag: each layer under its own task,
+/// `/stam/<kind>_<target>/affordance/<layer>`, the composed map, gain, β and path under the
+/// primary task's.
 pub(crate) fn write_bag(
     b: &mut stam::formats::bag::Bag,
     w: &stam::world::World,
     g: &stam::space::GridSpace,
-    task: &stam::state::Task,
+    primary: &stam::state::Task,
     o: &stam::pipeline::Outcome,
 ) -> Result<()> {
-    use stam::formats::bag::topic_part;
     let t = w.state.time();
-    let root = format!("/stam/{}_{}", topic_part(&format!("{:?}", task.kind)), topic_part(&task.target));
-    for (name, m) in &o.layers {
-        b.grid(&format!("{root}/affordance/{}", topic_part(name)), t, g, m)?;
+    let root = task_topic(primary);
+    for (i, (_, m)) in o.layers.iter().enumerate() {
+        let (task, name) = layer_task(w, i, primary);
+        b.grid(
+            &format!("{}/affordance/{}", task_topic(task), stam::formats::bag::topic_part(name)),
+            t,
+            g,
+            m,
+        )?;
     }
     b.grid(&format!("{root}/composed"), t, g, &o.composed)?;
     b.grid(&format!("{root}/cost"), t, g, &w.spaces[0].2)?;
@@ -68,13 +126,25 @@ pub(crate) fn write_bag(
         b.pose(&format!("{root}/goal"), t, goal.pose)?;
     }
     if let Some(p) = &o.path {
-        b.path(&format!("{root}/path"), t, &path_poses(g, &p.areas))?;
+        let heading = o.goal.as_ref().ok().map(|g| g.pose.heading);
+        b.path(&format!("{root}/path"), t, &path_poses(g, &p.areas, heading))?;
     }
     Ok(())
 }
 
-/// The path's cells as poses, each facing the next cell.
-pub(crate) fn path_poses(space: &dyn stam::space::Space, areas: &[usize]) -> Vec<stam::geom::Pose2> {
+/// The topic root of a task: `/stam/<kind>_<target>`.
+pub(crate) fn task_topic(task: &stam::state::Task) -> String {
+    use stam::formats::bag::topic_part;
+    format!("/stam/{}_{}", topic_part(&format!("{:?}", task.kind)), topic_part(&task.target))
+}
+
+/// The path's areas as poses, each facing the next area; the last takes `last_heading` (β's,
+/// facing the person) where given, so a controller ends the path facing the way β does.
+pub(crate) fn path_poses(
+    space: &dyn stam::space::Space,
+    areas: &[usize],
+    last_heading: Option<f64>,
+) -> Vec<stam::geom::Pose2> {
     let pts: Vec<_> = areas.iter().map(|&a| space.centre(a)).collect();
     pts.iter()
         .enumerate()
@@ -86,7 +156,9 @@ pub(crate) fn path_poses(space: &dyn stam::space::Space, areas: &[usize]) -> Vec
             } else {
                 (*p, *p)
             };
-            stam::geom::Pose2::new(p.x, p.y, (b.y - a.y).atan2(b.x - a.x))
+            let along = (b.y - a.y).atan2(b.x - a.x);
+            let heading = if k + 1 == pts.len() { last_heading.unwrap_or(along) } else { along };
+            stam::geom::Pose2::new(p.x, p.y, heading)
         })
         .collect()
 }
@@ -105,10 +177,9 @@ pub fn run_world(
     }
     let indices: Vec<usize> = if all_spaces { (0..w.spaces.len()).collect() } else { vec![0] };
     let mut reports = Vec::new();
-    let active = w.state.tasks().to_vec();
-    if active.is_empty() {
+    let Some(primary) = w.state.primary().cloned() else {
         return Err(bad(format!("no task is active at t = {} s", w.time)));
-    }
+    };
     let mut bag = match bag {
         Some(p) => {
             if !matches!(w.spaces[0].1, stam::world::Built::Grid(_)) {
@@ -121,7 +192,8 @@ pub fn run_world(
         }
         None => None,
     };
-    for task in &active {
+    {
+        let task = &primary;
         let mut outcomes = Vec::new();
         for &i in &indices {
             let (v, outcome) = report(&w, i, task)?;
@@ -140,15 +212,31 @@ pub fn run_world(
                     goal,
                     path: &path_areas,
                 };
-                let mut maps: Vec<(String, Vec<f32>)> = Vec::new();
+                // (file name part, what it is, values)
+                let mut maps: Vec<(String, String, Vec<f32>)> = Vec::new();
                 if !all_spaces {
-                    maps.extend(outcome.layers.iter().map(|(n, m)| (n.clone(), m.to_vec())));
-                    maps.push(("cost".into(), cost.to_vec()));
+                    for (k, (_, m)) in outcome.layers.iter().enumerate() {
+                        let (lt, n) = layer_task(&w, k, task);
+                        let (file, what) =
+                            if w.config.layers.iter().any(|l| l.task.as_ref().is_some_and(|t| !t.same(task)))
+                            {
+                                (format!("{}.{n}", lt.id()), format!("A_E^{k} {n}, for {}", lt.id()))
+                            } else {
+                                (n.to_string(), format!("A_E^{k} {n}, for {}", lt.id()))
+                            };
+                        maps.push((file, what, m.to_vec()));
+                    }
+                    maps.push(("cost".into(), "cost".into(), cost.to_vec()));
                 }
-                maps.push(("composed".into(), outcome.composed.to_vec()));
-                maps.push(("gain".into(), outcome.gain.to_vec()));
-                for (n, values) in &maps {
-                    let title = format!("{} — {n} ({}, {})", w.name, space_name, built.space().kind());
+                let set: Vec<String> = w.state.tasks().iter().map(|t| t.id()).collect();
+                maps.push((
+                    "composed".into(),
+                    format!("A_E of {{{}}}", set.join(", ")),
+                    outcome.composed.to_vec(),
+                ));
+                maps.push(("gain".into(), "gain m".into(), outcome.gain.to_vec()));
+                for (n, what, values) in &maps {
+                    let title = format!("{} — {what} ({}, {})", w.name, space_name, built.space().kind());
                     stam::render::draw_map(
                         &dir.join(format!("{stem}-{n}.png")),
                         &title,
@@ -207,10 +295,21 @@ pub fn run_world(
     }
     if json {
         let first = &reports[0];
-        let v = serde_json::json!({ "world": w.name, "goal": first["goal"], "path": first["path"], "affordances": first["affordances"], "runs": reports });
+        let v = serde_json::json!({ "world": w.name, "time": w.time, "tasks": first["tasks"], "goal": first["goal"], "path": first["path"], "affordances": first["affordances"], "runs": reports });
         say!("{}", serde_json::to_string_pretty(&v)?)?;
     } else {
         say!("world '{}' ({})", w.name, path.display())?;
+        let tasks: Vec<String> = w
+            .state
+            .tasks()
+            .iter()
+            .map(|t| {
+                let p = t.same(&primary);
+                let role = if p { "primary: the goal is for it; " } else { "" };
+                format!("{} ({role}{})", t.id(), w.task_layers.source(t, p))
+            })
+            .collect();
+        say!("tasks at t = {} s: {}", w.time, tasks.join(", "))?;
         say!(
             "{:<10} {:<12} {:>7} {:>18} {:>10} {:>10} {:>10} {:>9}",
             "space",
@@ -246,6 +345,20 @@ pub fn run_world(
                 num(&r["path"]["mean_gain"]),
                 r["ms"].as_f64().unwrap_or(0.0)
             )?;
+        }
+        if w.state.tasks().len() > 1
+            && let Some(d) = reports[0]["goal"]["distance_to_task_targets"].as_object()
+        {
+            let parts: Vec<String> = w
+                .state
+                .tasks()
+                .iter()
+                .filter_map(|t| d.get(&t.id()).map(|v| (t, v)))
+                .map(|(t, v)| {
+                    format!("{:.2} m from {} ({})", v.as_f64().unwrap_or(f64::NAN), t.target, t.id())
+                })
+                .collect();
+            say!("β on '{}' is {}", reports[0]["space"].as_str().unwrap_or_default(), parts.join(", "))?;
         }
         if let Some(dir) = out_dir {
             say!(
