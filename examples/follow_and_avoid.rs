@@ -66,7 +66,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     let titles = [
         "follow-alice: A_E of its four layers, and β",
-        "avoid-bob: its keep-away layer A_E^4 (cropped below 0.5)",
+        "avoid-bob: its keep-away layer A_E^4 (cropped within 1.2 m)",
         "{follow-alice, avoid-bob}: the composed A_E, β and the path",
     ];
     let panels = [

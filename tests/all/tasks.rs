@@ -110,7 +110,7 @@ fn approach_goes_in_front_within_reach_facing_the_person() {
         let goal = goal_for(
             &g,
             &c,
-            &[carol.clone()],
+            std::slice::from_ref(&carol),
             vec![Task::new(TaskKind::Approach, "carol")],
             Pose2::new(1.0, 1.0, 0.0),
         )
