@@ -417,12 +417,36 @@ fn parse_pgm(b: &[u8], file: &str) -> Result<Pgm, FormatError> {
     Ok(Pgm { width, height, maxval, pixels })
 }
 
+/// What a written map's values are, and so which way round they are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MapValues {
+    /// A normalised cost in [0, 1]: the occupancy itself (high cost dark, lethal occupied).
+    Cost,
+    /// A likelihood in [0, 1] (A_E^i, A_E, the gain m): occupancy = 1 − value, so areas that
+    /// afford nothing are dark and occupied (a nav2 keepout filter mask keeps the robot out of
+    /// them) and areas that afford the task are white and free.
+    Likelihood,
+}
+
+/// Thresholds of written maps: only a pixel of shade 0 is occupied, none is "free below the
+/// threshold", so every other value is a `scale` cost 0–99.
+const WRITE_OCCUPIED: f64 = 0.999;
+const WRITE_FREE: f64 = 0.0;
+
 /// Writes `values` (one per cell of `grid`, in [0, 1]) as a map_server map: `yaml_path` and a
-/// PGM beside it with the same stem. Pixel = round(255·value), so with `negate: 0` occupancy is
-/// 1 − value: high values are free, low values occupied (a nav2 keepout filter mask keeps the
-/// robot out of low-affordance areas). NaN is written as the unknown grey (205). Both files are
-/// written atomically.
-pub fn write(yaml_path: &Path, grid: &GridSpace, values: &[f32]) -> Result<(), FormatError> {
+/// PGM beside it with the same stem, in `mode: scale` with `negate: 0`, so that nav2's `map_io`
+/// (and [`read`]) gives each cell the occupancy the values mean: for a [`MapValues::Cost`] the
+/// cost, for a [`MapValues::Likelihood`] 1 − value, as 0–100 (0 free, 100 occupied, a cost in
+/// between). Pixel = round(255·(1 − occupancy)); a value read back differs from the one written
+/// by at most 1/510 (the pixel) + 1/200 (nav2's 0–100). NaN ("not evaluated") is written as the
+/// unknown grey 205, which `scale` mode cannot tell from a cost (map_io reads unknown only from
+/// a pixel's alpha, which PGM has not). Both files are written atomically.
+pub fn write(
+    yaml_path: &Path,
+    grid: &GridSpace,
+    values: &[f32],
+    meaning: MapValues,
+) -> Result<(), FormatError> {
     let file = yaml_path.display().to_string();
     if values.len() != grid.len() {
         return Err(FormatError::new(
@@ -440,12 +464,16 @@ pub fn write(yaml_path: &Path, grid: &GridSpace, values: &[f32]) -> Result<(), F
         let j = h - 1 - r;
         for i in 0..w {
             let v = values[j * w + i];
-            bytes.push(if v.is_nan() { 205 } else { (v.clamp(0.0, 1.0) * 255.0).round() as u8 });
+            let shade = match meaning {
+                MapValues::Cost => 1.0 - v.clamp(0.0, 1.0),
+                MapValues::Likelihood => v.clamp(0.0, 1.0),
+            };
+            bytes.push(if v.is_nan() { 205 } else { (shade * 255.0).round() as u8 });
         }
     }
     let o = grid.origin();
     let yaml = format!(
-        "image: {image_name}\nmode: trinary\nresolution: {}\norigin: [{}, {}, {}]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n",
+        "image: {image_name}\nmode: scale\nresolution: {}\norigin: [{}, {}, {}]\nnegate: 0\noccupied_thresh: {WRITE_OCCUPIED}\nfree_thresh: {WRITE_FREE}\n",
         grid.resolution(),
         o.x,
         o.y,
@@ -485,7 +513,7 @@ mod tests {
         assert_eq!(counts(g), Counts { width: 3, height: 2, free: 3, scaled: 0, occupied: 2, unknown: 1 });
         // Round trip: write the free cells as 1, the rest as 0, read back.
         let v: Vec<f32> = g.cells().iter().map(|&c| if c == Occupancy::Free { 1.0 } else { 0.0 }).collect();
-        write(&d.join("out.yaml"), g, &v).unwrap();
+        write(&d.join("out.yaml"), g, &v, MapValues::Likelihood).unwrap();
         let back = read(&d.join("out.yaml"), UnknownPolicy::Lethal).unwrap();
         assert_eq!(
             counts(&back.grid),
@@ -599,10 +627,50 @@ mod tests {
         assert!((c.x - 1.5).abs() < 1e-12 && (c.y - 4.5).abs() < 1e-12, "{c:?}");
         assert_eq!(g.locate(Point2::new(1.6, 4.4)), Some(g.id(1, 0)));
         assert_eq!(g.locate(Point2::new(2.5, 3.5)), None, "the unrotated place of cell (0, 0)");
-        write(&d.join("out.yaml"), &g, &vec![0.5; g.len()]).unwrap();
+        write(&d.join("out.yaml"), &g, &vec![0.5; g.len()], MapValues::Likelihood).unwrap();
         let back = read(&d.join("out.yaml"), UnknownPolicy::Lethal).unwrap().grid;
         assert_eq!(back.yaw(), g.yaw());
         assert_eq!(back.centre(1), g.centre(1));
         std::fs::remove_dir_all(&d).ok();
+    }
+
+    /// Written maps read back as they mean: every value within 1/510 + 1/200, the cost map's
+    /// walls occupied and its floor free, an affordance of 0 occupied (a keepout mask).
+    #[test]
+    fn written_maps_read_back_as_they_mean() {
+        let d = dir("roundtrip");
+        let rows = ["#....", "#.#..", "#...."];
+        let g = GridSpace::from_ascii(&rows, 0.5, Point2::new(1.0, -2.0), ".", "").unwrap();
+        let n = g.len();
+        let values: Vec<f32> = (0..n).map(|a| a as f32 / (n - 1) as f32).collect();
+        let cost: Vec<f32> = (0..n).map(|a| if g.passable(a) { 0.1 * (a % 5) as f32 } else { 1.0 }).collect();
+        for (name, vals, meaning) in [("a", &values, MapValues::Likelihood), ("c", &cost, MapValues::Cost)] {
+            let yaml = d.join(format!("{name}.yaml"));
+            write(&yaml, &g, vals, meaning).unwrap();
+            let back = read(&yaml, UnknownPolicy::Lethal).unwrap().grid;
+            assert_eq!((back.width(), back.height(), back.origin()), (g.width(), g.height(), g.origin()));
+            for a in 0..n {
+                // The occupancy the file holds, and the value it stands for.
+                let occ = match back.cells()[a] {
+                    Occupancy::Occupied => 1.0,
+                    _ => back.static_cost(a) as f64,
+                };
+                let v = if meaning == MapValues::Cost { occ } else { 1.0 - occ };
+                let err = (v - vals[a] as f64).abs();
+                assert!(
+                    err <= 1.0 / 510.0 + 1.0 / 200.0 + 1e-9,
+                    "{name} cell {a}: wrote {}, read {v}",
+                    vals[a]
+                );
+            }
+        }
+        let back = read(&d.join("c.yaml"), UnknownPolicy::Lethal).unwrap().grid;
+        for a in 0..n {
+            let want = if g.passable(a) { Occupancy::Free } else { Occupancy::Occupied };
+            assert_eq!(back.cells()[a], want, "cost map cell {a}");
+        }
+        let back = read(&d.join("a.yaml"), UnknownPolicy::Lethal).unwrap().grid;
+        assert_eq!(back.cells()[0], Occupancy::Occupied, "no affordance: kept out");
+        assert_eq!(back.cells()[n - 1], Occupancy::Free, "full affordance: free");
     }
 }

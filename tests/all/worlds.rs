@@ -73,6 +73,34 @@ fn run_writes_maps_for_nav2() {
     )
     .expect("the exported gain map reads back as a map_server map");
     assert_eq!((gain.grid.width(), gain.grid.height()), (120, 80));
+    // The cost map loads the right way round: every wall of the world is occupied, the open
+    // floor free; A_E reads back as 1 − occupancy within 1/510 + 1/200.
+    let w = stam::world::load(&root().join("worlds/apartment.ron")).expect("world");
+    let stam::world::Built::Grid(g) = &w.spaces[0].1 else { panic!("a grid") };
+    let read = |name: &str| {
+        stam::formats::rosmap::read(
+            &dir.join(format!("apartment-alice-grid-{name}.yaml")),
+            stam::space::UnknownPolicy::Lethal,
+        )
+        .expect("reads")
+        .grid
+    };
+    let cost = read("cost");
+    use stam::space::{Occupancy, Space};
+    for a in 0..g.len() {
+        if !g.passable(a) {
+            assert_eq!(cost.cells()[a], Occupancy::Occupied, "wall cell {a}");
+        } else if w.spaces[0].2[a] == 0.0 {
+            assert_eq!((cost.cells()[a], cost.static_cost(a)), (Occupancy::Free, 0.0), "floor cell {a}");
+        }
+    }
+    let composed = read("composed");
+    let o = w.tick(0).expect("tick");
+    for a in 0..g.len() {
+        let occ =
+            if composed.cells()[a] == Occupancy::Occupied { 1.0 } else { composed.static_cost(a) as f64 };
+        assert!(((1.0 - occ) - o.composed[a] as f64).abs() <= 1.0 / 510.0 + 1.0 / 200.0 + 1e-9, "cell {a}");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 

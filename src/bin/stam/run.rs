@@ -246,7 +246,14 @@ pub fn run_world(
                         &overlay,
                     )?;
                     if let stam::world::Built::Grid(grid) = built {
-                        stam::formats::rosmap::write(&dir.join(format!("{stem}-{n}.yaml")), grid, values)?;
+                        use stam::formats::rosmap::MapValues;
+                        let meaning = if n == "cost" { MapValues::Cost } else { MapValues::Likelihood };
+                        stam::formats::rosmap::write(
+                            &dir.join(format!("{stem}-{n}.yaml")),
+                            grid,
+                            values,
+                            meaning,
+                        )?;
                     }
                 }
             }
@@ -362,7 +369,7 @@ pub fn run_world(
         }
         if let Some(dir) = out_dir {
             say!(
-                "pictures written to {} (PNG; grids also as map_server YAML + PGM, white = 1)",
+                "pictures written to {} (PNG; grids also as map_server YAML + PGM: mode scale, the cost as occupancy, likelihoods as 1 − occupancy)",
                 dir.display()
             )?;
         }
