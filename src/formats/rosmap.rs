@@ -649,19 +649,15 @@ mod tests {
             write(&yaml, &g, vals, meaning).unwrap();
             let back = read(&yaml, UnknownPolicy::Lethal).unwrap().grid;
             assert_eq!((back.width(), back.height(), back.origin()), (g.width(), g.height(), g.origin()));
-            for a in 0..n {
+            for (a, &wrote) in vals.iter().enumerate() {
                 // The occupancy the file holds, and the value it stands for.
                 let occ = match back.cells()[a] {
                     Occupancy::Occupied => 1.0,
                     _ => back.static_cost(a) as f64,
                 };
                 let v = if meaning == MapValues::Cost { occ } else { 1.0 - occ };
-                let err = (v - vals[a] as f64).abs();
-                assert!(
-                    err <= 1.0 / 510.0 + 1.0 / 200.0 + 1e-9,
-                    "{name} cell {a}: wrote {}, read {v}",
-                    vals[a]
-                );
+                let err = (v - wrote as f64).abs();
+                assert!(err <= 1.0 / 510.0 + 1.0 / 200.0 + 1e-9, "{name} cell {a}: wrote {wrote}, read {v}");
             }
         }
         let back = read(&d.join("c.yaml"), UnknownPolicy::Lethal).unwrap().grid;
