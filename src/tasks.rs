@@ -68,6 +68,12 @@ impl TaskLayer {
         self.crop_below = Some(threshold);
         self
     }
+    /// The pipeline's layer, unbound (its weight goes into φ).
+    pub fn layer(&self) -> Layer {
+        let mut layer = Layer::new(self.name.clone(), self.signature.clone());
+        layer.crop_below = self.crop_below;
+        layer
+    }
 }
 
 /// The default layers of a task kind (see the module docs for where they come from).
@@ -153,7 +159,7 @@ impl TaskLayers {
     /// The layers `task` brings, with their weights; `primary` says whether β is for it.
     fn layers_of(&self, task: &Task, primary: bool) -> Vec<(Layer, f64)> {
         if let Some((_, own)) = self.own.iter().find(|(t, _)| t.same(task)) {
-            return own.iter().map(|l| (layer(l), l.weight)).collect();
+            return own.iter().map(|l| (l.layer(), l.weight)).collect();
         }
         if primary && !self.base.layers.is_empty() {
             return self
@@ -164,7 +170,7 @@ impl TaskLayers {
                 .map(|(i, l)| (l.clone(), self.base.phi.weight(i).unwrap_or(1.0)))
                 .collect();
         }
-        default_layers(task.kind).iter().map(|l| (layer(l), l.weight)).collect()
+        default_layers(task.kind).iter().map(|l| (l.layer(), l.weight)).collect()
     }
 
     /// Where the layers of `task` come from, in words ("its own", "the world's layers",
@@ -226,12 +232,6 @@ impl TaskLayers {
         config.validate()?;
         Ok(config)
     }
-}
-
-fn layer(l: &TaskLayer) -> Layer {
-    let mut layer = Layer::new(l.name.clone(), l.signature.clone());
-    layer.crop_below = l.crop_below;
-    layer
 }
 
 #[cfg(test)]

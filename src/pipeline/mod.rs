@@ -303,9 +303,7 @@ pub(crate) fn choose(
 pub fn following_config() -> Config {
     let (mut layers, mut weights) = (Vec::new(), Vec::new());
     for l in crate::tasks::default_layers(crate::state::TaskKind::Follow) {
-        let mut layer = Layer::new(l.name, l.signature);
-        layer.crop_below = l.crop_below;
-        layers.push(layer);
+        layers.push(l.layer());
         weights.push(l.weight);
     }
     let mut c = Config::new(layers);
