@@ -20,6 +20,7 @@
 //! | one tick of all of the above | [`pipeline::Stam`] |
 //! | s_E(t), τ(t) for every t: tracks, task windows | [`timeline::Timeline`] |
 //! | ticks over time, kept maps, stable β, replanning | [`live::Live`] ([`pipeline::Maps`] keeps the maps) |
+//! | a robot's live inputs and outputs over ROS 2 | [`ros`] (the node: feature `ros2`) |
 //!
 //! ## Example
 //!
@@ -66,6 +67,7 @@ pub mod pipeline;
 pub mod plan;
 #[cfg(feature = "render")]
 pub mod render;
+pub mod ros;
 pub mod scenes;
 pub mod segment;
 pub mod select;

@@ -18,103 +18,12 @@
 
 use super::FormatError;
 use crate::geom::Pose2;
-use crate::space::{GridSpace, Occupancy};
+use crate::space::GridSpace;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// The ROS 2 message types stam writes, as serde structs laid out field by field like their
-/// `.msg` definitions (CDR is the fields in order).
-pub mod msg {
-    use serde::{Deserialize, Serialize};
-
-    /// `builtin_interfaces/msg/Time`.
-    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-    pub struct Time {
-        /// Seconds.
-        pub sec: i32,
-        /// Nanoseconds in the second.
-        pub nanosec: u32,
-    }
-    /// `std_msgs/msg/Header`.
-    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-    pub struct Header {
-        /// The stamp.
-        pub stamp: Time,
-        /// The frame.
-        pub frame_id: String,
-    }
-    /// `geometry_msgs/msg/Point`.
-    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-    pub struct Point {
-        /// x.
-        pub x: f64,
-        /// y.
-        pub y: f64,
-        /// z.
-        pub z: f64,
-    }
-    /// `geometry_msgs/msg/Quaternion`.
-    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-    pub struct Quaternion {
-        /// x.
-        pub x: f64,
-        /// y.
-        pub y: f64,
-        /// z.
-        pub z: f64,
-        /// w.
-        pub w: f64,
-    }
-    /// `geometry_msgs/msg/Pose`.
-    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-    pub struct Pose {
-        /// Position.
-        pub position: Point,
-        /// Orientation.
-        pub orientation: Quaternion,
-    }
-    /// `geometry_msgs/msg/PoseStamped`.
-    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-    pub struct PoseStamped {
-        /// Header.
-        pub header: Header,
-        /// Pose.
-        pub pose: Pose,
-    }
-    /// `nav_msgs/msg/MapMetaData`.
-    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-    pub struct MapMetaData {
-        /// When the map was loaded.
-        pub map_load_time: Time,
-        /// Metres per cell.
-        pub resolution: f32,
-        /// Cells.
-        pub width: u32,
-        /// Cells.
-        pub height: u32,
-        /// Pose of cell (0, 0)'s lower-left corner.
-        pub origin: Pose,
-    }
-    /// `nav_msgs/msg/OccupancyGrid`.
-    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-    pub struct OccupancyGrid {
-        /// Header.
-        pub header: Header,
-        /// Geometry.
-        pub info: MapMetaData,
-        /// Row-major from cell (0, 0), 0–100, −1 unknown.
-        pub data: Vec<i8>,
-    }
-    /// `nav_msgs/msg/Path`.
-    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-    pub struct Path {
-        /// Header.
-        pub header: Header,
-        /// The poses.
-        pub poses: Vec<PoseStamped>,
-    }
-}
+pub use super::msg;
 
 const SEP: &str = "================================================================================\n";
 const TIME: &str = "MSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec\n";
@@ -147,23 +56,6 @@ fn io(path: &Path, e: impl std::fmt::Display) -> FormatError {
     FormatError::new(path.display().to_string(), e.to_string())
 }
 
-/// `world time (s)` as a ROS time and as MCAP nanoseconds.
-fn stamp(t: f64) -> (msg::Time, u64) {
-    let t = t.max(0.0);
-    let sec = t.floor();
-    let nanosec = (((t - sec) * 1e9).round() as u32).min(999_999_999);
-    (msg::Time { sec: sec.min(i32::MAX as f64) as i32, nanosec }, (t * 1e9).round() as u64)
-}
-
-fn quaternion(yaw: f64) -> msg::Quaternion {
-    let (s, c) = (yaw / 2.0).sin_cos();
-    msg::Quaternion { x: 0.0, y: 0.0, z: s, w: c }
-}
-
-fn pose(p: Pose2) -> msg::Pose {
-    msg::Pose { position: msg::Point { x: p.x, y: p.y, z: 0.0 }, orientation: quaternion(p.heading) }
-}
-
 /// A ROS topic name from free text: letters, digits and `_`, not starting with a digit.
 pub fn topic_part(s: &str) -> String {
     let mut t: String =
@@ -172,11 +64,6 @@ pub fn topic_part(s: &str) -> String {
         t.insert(0, '_');
     }
     t
-}
-
-/// The 0–100 value of a grid cell, −1 where the map does not know.
-fn occupancy(v: f32, cell: Occupancy) -> i8 {
-    if v.is_nan() || cell == Occupancy::Unknown { -1 } else { (v.clamp(0.0, 1.0) * 100.0).round() as i8 }
 }
 
 impl Bag {
@@ -237,7 +124,7 @@ impl Bag {
         let (channel_id, sequence) = self.channel(topic, ty, text)?;
         let mut data = vec![0x00, 0x01, 0x00, 0x00]; // CDR, little-endian
         data.extend(cdr_encoding::to_vec::<T, byteorder::LittleEndian>(m).map_err(|e| io(&self.path, e))?);
-        let (_, ns) = stamp(t);
+        let ns = msg::nanoseconds(t);
         let header = mcap::records::MessageHeader { channel_id, sequence, log_time: ns, publish_time: ns };
         let path = self.path.clone();
         let w = self.writer.as_mut().ok_or_else(|| io(&path, "the bag is finished"))?;
@@ -246,19 +133,7 @@ impl Bag {
 
     /// Writes `values` (one per cell, in [0, 1]; NaN unknown) over `grid` as an OccupancyGrid.
     pub fn grid(&mut self, topic: &str, t: f64, grid: &GridSpace, values: &[f32]) -> Result<(), FormatError> {
-        let (time, _) = stamp(t);
-        let o = grid.origin();
-        let m = msg::OccupancyGrid {
-            header: msg::Header { stamp: time, frame_id: "map".into() },
-            info: msg::MapMetaData {
-                map_load_time: time,
-                resolution: grid.resolution() as f32,
-                width: grid.width() as u32,
-                height: grid.height() as u32,
-                origin: pose(Pose2::new(o.x, o.y, grid.yaw())),
-            },
-            data: values.iter().zip(grid.cells()).map(|(&v, &c)| occupancy(v, c)).collect(),
-        };
+        let m = msg::occupancy_grid(grid, values, t, "map");
         fn text() -> String {
             schema(
                 "std_msgs/Header header\nMapMetaData info\nint8[] data\n",
@@ -277,23 +152,13 @@ impl Bag {
 
     /// Writes a pose as a PoseStamped.
     pub fn pose(&mut self, topic: &str, t: f64, p: Pose2) -> Result<(), FormatError> {
-        let (time, _) = stamp(t);
-        let m =
-            msg::PoseStamped { header: msg::Header { stamp: time, frame_id: "map".into() }, pose: pose(p) };
+        let m = msg::pose_stamped(p, t, "map");
         self.write(topic, "geometry_msgs/msg/PoseStamped", pose_stamped_text, t, &m)
     }
 
     /// Writes a path (poses along it) as a Path.
     pub fn path(&mut self, topic: &str, t: f64, poses: &[Pose2]) -> Result<(), FormatError> {
-        let (time, _) = stamp(t);
-        let header = msg::Header { stamp: time, frame_id: "map".into() };
-        let m = msg::Path {
-            header: header.clone(),
-            poses: poses
-                .iter()
-                .map(|&p| msg::PoseStamped { header: header.clone(), pose: pose(p) })
-                .collect(),
-        };
+        let m = msg::path(poses, t, "map");
         fn text() -> String {
             let ps = format!(
                 "MSG: geometry_msgs/PoseStamped\n{}",

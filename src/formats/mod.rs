@@ -3,6 +3,7 @@
 //! | file | format |
 //! | --- | --- |
 //! | `geojson.rs` | nav2 route-server graphs (GeoJSON) as topological spaces |
+//! | `msg.rs` | the ROS 2 messages of bags and of the live node (CDR serde structs) |
 //! | `labels.rs` | label images: a 16-bit grey PNG of region ids (room segmentation) |
 //! | `rosmap.rs` | ROS `map_server` / nav2 `map_io` maps: a YAML beside a PGM image; export of any map as one |
 //! | `tmap.rs` | LCAS topological maps (tmap2 YAML) as topological spaces |
@@ -14,6 +15,7 @@
 pub mod bag;
 pub mod geojson;
 pub mod labels;
+pub mod msg;
 pub mod rosmap;
 pub mod tmap;
 pub mod urdf;

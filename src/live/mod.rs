@@ -171,6 +171,19 @@ impl<'a> Live<'a> {
         Ok(live)
     }
 
+    /// Replaces the layers of the tasks (a loop made by [`Live::with_tasks`], or one that
+    /// becomes such a loop): the next tick composes its set afresh and chooses β anew.
+    pub fn set_tasks(&mut self, tasks: TaskLayers) -> Result<(), Error> {
+        tasks.validate()?;
+        self.recipe = Some(tasks);
+        self.set.clear();
+        self.maps.reset();
+        self.task = None;
+        self.goal = None;
+        self.path = None;
+        Ok(())
+    }
+
     /// The maps of the last tick.
     pub fn maps(&self) -> &Maps {
         &self.maps

@@ -74,6 +74,8 @@ pub struct World {
     pub config: Config,
     /// The layers of every task and how a set of them composes ([`crate::tasks`]).
     pub task_layers: TaskLayers,
+    /// The file as parsed, its library loaded: what [`World::parse_tasks`] needs.
+    file: WorldFile,
     /// Per space: the edge models of a topological space and its closing threshold.
     pub edge_models: Vec<Option<(Arc<crate::temporal::ModelSet>, f64)>>,
 }
@@ -395,7 +397,7 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
         }
     }
     Ok(World {
-        name: w.name,
+        name: w.name.clone(),
         path: path.to_path_buf(),
         spaces,
         robot: r.pose,
@@ -407,6 +409,7 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
         time: w.time,
         config,
         task_layers,
+        file: WorldFile { library, ..w },
         edge_models,
     })
 }
@@ -629,6 +632,43 @@ impl World {
         }
         self.time = t;
         Ok(())
+    }
+
+    /// A new set of tasks from RON text in the syntax of the world's `tasks`
+    /// (`[(kind: Follow, target: "alice", primary: true), (kind: Avoid, target: "bob")]`),
+    /// composed with the world's library, layers, φ, λ and selection: their windows and their
+    /// layers. Targets are not checked against the world's entities (a tracker may report them
+    /// later); everything else is checked as [`load`] checks it. `name` names the text in errors.
+    pub fn parse_tasks(&self, text: &str, name: &str) -> Result<(Vec<TaskWindow>, TaskLayers), FormatError> {
+        let options =
+            ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+        let tasks: Vec<schema::TaskSpec> = options.from_str(text).map_err(|e| FormatError {
+            file: name.into(),
+            line: e.position.line,
+            column: e.position.col,
+            message: e.code.to_string(),
+        })?;
+        let at = |needle: &str, message: String| {
+            let (line, column) = find(text, needle);
+            FormatError { file: name.into(), line, column, message }
+        };
+        let mut windows = Vec::with_capacity(tasks.len());
+        for (index, t) in tasks.iter().enumerate() {
+            let (from, to) = (t.from.unwrap_or(f64::NEG_INFINITY), t.to.unwrap_or(f64::INFINITY));
+            if t.from.is_some_and(|v| !v.is_finite()) || t.to.is_some_and(|v| !v.is_finite()) || from > to {
+                let e =
+                    crate::timeline::TimelineError::BadWindow { index, target: t.target.clone(), from, to };
+                return Err(at(&format!("target: \"{}\"", t.target), e.to_string()));
+            }
+            windows.push(TaskWindow {
+                task: Task { primary: t.primary, ..Task::new(t.kind, t.target.clone()) },
+                from: t.from,
+                to: t.to,
+            });
+        }
+        let file = WorldFile { tasks, ..self.file.clone() };
+        let layers = task_layers(&file, &file.library, &windows, &at)?;
+        Ok((windows, layers))
     }
 
     /// One tick of the STAM over space `index` for the tasks active at the world's time: one

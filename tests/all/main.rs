@@ -8,6 +8,8 @@ mod fuzz;
 mod learn_reference;
 mod movingai;
 mod rooms;
+#[cfg(feature = "ros2")]
+mod ros2;
 mod rosmaps;
 mod scenes;
 mod shared_worlds;

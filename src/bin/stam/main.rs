@@ -122,6 +122,9 @@ enum Command {
     },
     /// Plays a world over time: the live loop, a tick per 1/rate seconds, with stable goals.
     Play(play::PlayArgs),
+    /// A live ROS 2 node: map, people and TF in; A_E, β, the path and a nav2 keepout mask out.
+    #[cfg(feature = "ros2")]
+    Ros(ros::RosArgs),
     /// Models of *when* states hold (FreMEn), from long-term observations.
     Temporal {
         #[command(subcommand)]
@@ -175,6 +178,8 @@ mod experiment;
 mod learn;
 mod map;
 mod play;
+#[cfg(feature = "ros2")]
+mod ros;
 mod run;
 mod temporal;
 
@@ -274,6 +279,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::Learn { command } => learn::learn(command),
         Command::Temporal { command } => temporal::run(command),
         Command::Play(args) => play::play(args),
+        #[cfg(feature = "ros2")]
+        Command::Ros(args) => ros::ros(args),
         Command::Experiment { command } => experiment::run(command),
         Command::Check { world } => {
             let w = stam::world::load(&world).map_err(bad_at)?;

@@ -49,7 +49,7 @@ pub struct PlayArgs {
 }
 
 /// One tick as a JSON line.
-fn line(tick: &Tick, areas: usize) -> serde_json::Value {
+pub(crate) fn line(tick: &Tick, areas: usize) -> serde_json::Value {
     let goal = match &tick.goal {
         Ok(g) => serde_json::json!({ "x": g.pose.x, "y": g.pose.y, "heading": g.pose.heading }),
         Err(_) => serde_json::Value::Null,
@@ -145,7 +145,7 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
         }
         if let (Some(b), Some(g)) = (bag.as_mut(), &grid) {
             let root = match &tick.task {
-                Some(task) => crate::run::task_topic(task),
+                Some(task) => stam::ros::task_topic(task),
                 None => "/stam/idle".to_string(),
             };
             if k == 0 {
@@ -159,7 +159,7 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
             }
             if let Some(p) = &tick.path {
                 let heading = tick.goal.as_ref().ok().map(|g| g.pose.heading);
-                b.path(&format!("{root}/path"), t, &crate::run::path_poses(space, &p.areas, heading))?;
+                b.path(&format!("{root}/path"), t, &stam::ros::path_poses(space, &p.areas, heading))?;
             }
         }
         if let Some(anim) = anim.as_mut()

@@ -86,7 +86,7 @@ fn report(
     };
     let heading = out.goal.as_ref().ok().map(|g| g.pose.heading);
     let path = out.path.as_ref().map(|p| {
-        let poses: Vec<[f64; 3]> = path_poses(space, &p.areas, heading).iter().map(|q| [q.x, q.y, q.heading]).collect();
+        let poses: Vec<[f64; 3]> = stam::ros::path_poses(space, &p.areas, heading).iter().map(|q| [q.x, q.y, q.heading]).collect();
         serde_json::json!({ "length": p.length, "mean_gain": p.mean_gain(&out.gain), "areas": p.areas, "poses": poses })
     });
     let v = serde_json::json!({
@@ -109,11 +109,11 @@ pub(crate) fn write_bag(
     o: &stam::pipeline::Outcome,
 ) -> Result<()> {
     let t = w.state.time();
-    let root = task_topic(primary);
+    let root = stam::ros::task_topic(primary);
     for (i, (_, m)) in o.layers.iter().enumerate() {
         let (task, name) = layer_task(w, i, primary);
         b.grid(
-            &format!("{}/affordance/{}", task_topic(task), stam::formats::bag::topic_part(name)),
+            &format!("{}/affordance/{}", stam::ros::task_topic(task), stam::formats::bag::topic_part(name)),
             t,
             g,
             m,
@@ -127,40 +127,9 @@ pub(crate) fn write_bag(
     }
     if let Some(p) = &o.path {
         let heading = o.goal.as_ref().ok().map(|g| g.pose.heading);
-        b.path(&format!("{root}/path"), t, &path_poses(g, &p.areas, heading))?;
+        b.path(&format!("{root}/path"), t, &stam::ros::path_poses(g, &p.areas, heading))?;
     }
     Ok(())
-}
-
-/// The topic root of a task: `/stam/<kind>_<target>`.
-pub(crate) fn task_topic(task: &stam::state::Task) -> String {
-    use stam::formats::bag::topic_part;
-    format!("/stam/{}_{}", topic_part(&format!("{:?}", task.kind)), topic_part(&task.target))
-}
-
-/// The path's areas as poses, each facing the next area; the last takes `last_heading` (β's,
-/// facing the person) where given, so a controller ends the path facing the way β does.
-pub(crate) fn path_poses(
-    space: &dyn stam::space::Space,
-    areas: &[usize],
-    last_heading: Option<f64>,
-) -> Vec<stam::geom::Pose2> {
-    let pts: Vec<_> = areas.iter().map(|&a| space.centre(a)).collect();
-    pts.iter()
-        .enumerate()
-        .map(|(k, p)| {
-            let (a, b) = if k + 1 < pts.len() {
-                (*p, pts[k + 1])
-            } else if k > 0 {
-                (pts[k - 1], *p)
-            } else {
-                (*p, *p)
-            };
-            let along = (b.y - a.y).atan2(b.x - a.x);
-            let heading = if k + 1 == pts.len() { last_heading.unwrap_or(along) } else { along };
-            stam::geom::Pose2::new(p.x, p.y, heading)
-        })
-        .collect()
 }
 
 pub fn run_world(

@@ -1,0 +1,215 @@
+//! `stam ros` over DDS, with an in-process ros2-client peer: a map, TF and a walking person in;
+//! β, the path, A_E and the keepout filter out; bad messages skipped. Opens DDS participants, so
+//! it is `#[ignore]`d and `.ci/run` runs it inside `../shared/tools/loopback-netns.sh` (only
+//! loopback: no packet leaves the machine).
+
+use ros2_client::qos::{Durability, History, WhenFull};
+use ros2_client::{Context, ContextOptions, MessageTypeName, Name, Node, NodeName, NodeOptions, QosProfile};
+use stam::formats::msg;
+use std::time::{Duration, Instant};
+
+fn latched() -> QosProfile {
+    QosProfile::publisher_default()
+        .reliability_reliable(WhenFull::DEFAULT)
+        .durability(Durability::TransientLocal)
+        .history(History::KeepLast { depth: 1 })
+}
+
+fn reliable() -> QosProfile {
+    QosProfile::publisher_default()
+        .reliability_reliable(WhenFull::DEFAULT)
+        .durability(Durability::Volatile)
+        .history(History::KeepLast { depth: 10 })
+}
+
+fn publisher<T: serde::Serialize>(
+    node: &mut Node,
+    topic: &str,
+    ty: (&str, &str),
+    qos: &QosProfile,
+) -> ros2_client::Publisher<T> {
+    let t = node
+        .create_topic(&Name::parse(topic).expect("name"), MessageTypeName::new(ty.0, ty.1), qos)
+        .expect("topic");
+    node.create_publisher::<T>(&t, None).expect("publisher")
+}
+
+fn subscription<T: 'static>(
+    node: &mut Node,
+    topic: &str,
+    ty: (&str, &str),
+    qos: &QosProfile,
+) -> ros2_client::Subscription<T> {
+    let t = node
+        .create_topic(&Name::parse(topic).expect("name"), MessageTypeName::new(ty.0, ty.1), qos)
+        .expect("topic");
+    node.create_subscription::<T>(&t, None).expect("subscription")
+}
+
+fn transform(parent: &str, child: &str, x: f64, y: f64, yaw: f64) -> msg::TransformStamped {
+    msg::TransformStamped {
+        header: msg::Header { frame_id: parent.into(), ..Default::default() },
+        child_frame_id: child.into(),
+        transform: msg::Transform {
+            translation: msg::Vector3 { x, y, z: 0.0 },
+            rotation: msg::Quaternion::from_yaw(yaw),
+        },
+    }
+}
+
+fn person(name: &str, x: f64, y: f64, vx: f64) -> msg::Person {
+    msg::Person {
+        name: name.into(),
+        position: msg::Point { x, y, z: 0.0 },
+        velocity: msg::Point { x: vx, y: 0.0, z: 0.0 },
+        reliability: 1.0,
+        ..Default::default()
+    }
+}
+
+#[test]
+#[ignore = "opens a DDS participant: run through ../shared/tools/loopback-netns.sh (.ci/run does)"]
+fn the_node_follows_a_person_over_dds_and_skips_bad_input() {
+    let domain: u16 = 57;
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let world = stam::world::load(&root.join("worlds/apartment.ron")).expect("world");
+    let stam::world::Built::Grid(grid) = &world.spaces[0].1 else { panic!("a grid") };
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
+        .args([
+            "ros",
+            "worlds/apartment.ron",
+            "--duration",
+            "12",
+            "--domain",
+            &domain.to_string(),
+            "--goal-topic",
+            "/goal_pose",
+            "--json",
+        ])
+        .current_dir(&root)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("stam ros starts");
+
+    let ctx = Context::with_options(ContextOptions::new().domain_id(domain)).expect("context");
+    let mut node = ctx
+        .new_node(NodeName::new("/", "peer").expect("name"), NodeOptions::new().enable_rosout(false))
+        .expect("node");
+    let map_pub =
+        publisher::<msg::OccupancyGrid>(&mut node, "/map", ("nav_msgs", "OccupancyGrid"), &latched());
+    let tf_pub = publisher::<msg::TfMessage>(&mut node, "/tf", ("tf2_msgs", "TFMessage"), &reliable());
+    let tf_static =
+        publisher::<msg::TfMessage>(&mut node, "/tf_static", ("tf2_msgs", "TFMessage"), &latched());
+    let people_pub = publisher::<msg::People>(&mut node, "/people", ("people_msgs", "People"), &reliable());
+    let tasks_pub =
+        publisher::<msg::StringMsg>(&mut node, "/stam/tasks", ("std_msgs", "String"), &reliable());
+    let goal_sub = subscription::<msg::PoseStamped>(
+        &mut node,
+        "/goal_pose",
+        ("geometry_msgs", "PoseStamped"),
+        &reliable(),
+    );
+    let path_sub =
+        subscription::<msg::Path>(&mut node, "/stam/follow_alice/path", ("nav_msgs", "Path"), &latched());
+    let composed_sub = subscription::<msg::OccupancyGrid>(
+        &mut node,
+        "/stam/follow_alice/composed",
+        ("nav_msgs", "OccupancyGrid"),
+        &latched(),
+    );
+    let mask_sub = subscription::<msg::OccupancyGrid>(
+        &mut node,
+        "/stam/keepout_mask",
+        ("nav_msgs", "OccupancyGrid"),
+        &latched(),
+    );
+    let info_sub = subscription::<msg::CostmapFilterInfo>(
+        &mut node,
+        "/stam/costmap_filter_info",
+        ("nav2_msgs", "CostmapFilterInfo"),
+        &latched(),
+    );
+
+    // The apartment's own grid as a map (0 free, 100 occupied), then a broken one.
+    let cells: Vec<f32> =
+        grid.cells().iter().map(|c| if *c == stam::space::Occupancy::Occupied { 1.0 } else { 0.0 }).collect();
+    let map = msg::occupancy_grid(grid, &cells, 0.0, "map");
+    let mut broken = map.clone();
+    broken.data.truncate(10);
+    tf_static
+        .publish(msg::TfMessage { transforms: vec![transform("map", "odom", 0.0, 0.0, 0.0)] })
+        .expect("tf_static");
+    let (mut goals, mut path, mut composed, mut mask, mut info) = (Vec::new(), None, None, None, None);
+    let t0 = Instant::now();
+    let mut k = 0u32;
+    while t0.elapsed() < Duration::from_secs(10) {
+        let t = t0.elapsed().as_secs_f64();
+        if k == 10 {
+            map_pub.publish(broken.clone()).expect("map");
+        }
+        if k == 15 {
+            map_pub.publish(map.clone()).expect("map");
+            tasks_pub.publish(msg::StringMsg { data: "[(kind: Follow, target: ".into() }).expect("tasks");
+        }
+        // The robot stands in the hall; alice walks east through the living room at 0.3 m/s.
+        tf_pub
+            .publish(msg::TfMessage { transforms: vec![transform("odom", "base_link", 10.5, 6.8, -1.57)] })
+            .expect("tf");
+        let alice = person("alice", 3.0 + 0.3 * t.min(6.0), 2.6, if t < 6.0 { 0.3 } else { 0.0 });
+        let nan = person("ghost", f64::NAN, 0.0, 0.0);
+        people_pub
+            .publish(msg::People {
+                header: msg::Header { frame_id: "map".into(), ..Default::default() },
+                people: vec![alice, nan],
+            })
+            .expect("people");
+        while let Ok(Some((g, _))) = goal_sub.take() {
+            goals.push((t, g));
+        }
+        while let Ok(Some((p, _))) = path_sub.take() {
+            path = Some(p);
+        }
+        while let Ok(Some((c, _))) = composed_sub.take() {
+            composed = Some(c);
+        }
+        while let Ok(Some((m, _))) = mask_sub.take() {
+            mask = Some(m);
+        }
+        while let Ok(Some((i, _))) = info_sub.take() {
+            info = Some(i);
+        }
+        k += 1;
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let out = child.wait_with_output().expect("stam ros ends");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "stam ros: {err}");
+    // β: behind alice, at a following distance, in frame map, facing her.
+    let (_, last) = goals.last().expect("β arrived on /goal_pose");
+    assert_eq!(last.header.frame_id, "map");
+    let g = last.pose.position;
+    let alice = (3.0 + 0.3 * 6.0, 2.6);
+    let d = (g.x - alice.0).hypot(g.y - alice.1);
+    assert!((1.0..=2.2).contains(&d), "β {g:?} is {d} m from alice");
+    assert!(g.x < alice.0, "β {g:?} is not behind alice");
+    assert!(goals.len() < 40, "β is sent when it changes, not every tick ({} times)", goals.len());
+    let composed = composed.expect("A_E arrived");
+    assert_eq!((composed.info.width, composed.info.height), (map.info.width, map.info.height));
+    let path = path.expect("a path arrived");
+    let end = path.poses.last().expect("poses").pose;
+    assert!((end.position.x - g.x).abs() < 1e-9 && (end.position.y - g.y).abs() < 1e-9, "the path ends at β");
+    assert!((end.orientation.yaw() - last.pose.orientation.yaw()).abs() < 1e-6, "and faces as β");
+    let info = info.expect("filter info arrived");
+    assert_eq!(
+        (info.filter_type, info.filter_mask_topic.as_str(), info.base, info.multiplier),
+        (0, "/stam/keepout_mask", 0.0, 1.0)
+    );
+    assert_eq!(mask.expect("the mask arrived").data.len(), map.data.len());
+    // Bad input was logged and skipped, never fatal.
+    assert!(err.contains("has 10 values; map skipped"), "{err}");
+    assert!(err.contains("'ghost': position or velocity not finite"), "{err}");
+    assert!(err.contains("/stam/tasks") && err.contains("the previous tasks stay"), "{err}");
+    let lines = String::from_utf8_lossy(&out.stdout).lines().count();
+    assert!(lines > 20, "{lines} ticks");
+}
