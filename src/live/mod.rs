@@ -195,6 +195,17 @@ impl<'a> Live<'a> {
 
     /// One tick at `state.time()` with the robot at `robot`.
     pub fn tick(&mut self, state: &WorldState, robot: Pose2) -> Result<Tick, Error> {
+        self.tick_with(state, robot, &mut |_, _| {})
+    }
+
+    /// [`Live::tick`], calling `on_goal(β, changed)` as soon as β is chosen, before the path is
+    /// planned: a node sends β to the navigation stack without waiting for the path.
+    pub fn tick_with(
+        &mut self,
+        state: &WorldState,
+        robot: Pose2,
+        on_goal: &mut dyn FnMut(&Result<Goal, NoGoal>, bool),
+    ) -> Result<Tick, Error> {
         let t0 = Instant::now();
         let mut times = StageTimes::default();
         let Some(task) = state.primary().cloned() else {
@@ -242,6 +253,7 @@ impl<'a> Live<'a> {
             (Ok(_), None) => true,
             (Err(_), prev) => prev.is_some(),
         };
+        on_goal(&goal, goal_changed);
         let t2 = Instant::now();
         let start = self.space.locate(robot.position());
         let mut replanned = false;

@@ -219,3 +219,26 @@ fn no_task_no_goal_and_bad_parameters_are_refused() {
     assert!(Live::new(&g, &cost, following(Phi::Product), bad).is_err());
     assert!(Live::new(&g, &cost[..10], following(Phi::Product), LiveParams::default()).is_err());
 }
+
+/// `tick_with` hands β over before planning: the same β the tick returns, and whether it changed.
+#[test]
+fn tick_with_hands_over_the_goal_it_returns() {
+    let g = room();
+    let cost = costmap(&g, &Inflation::new(0.15, 0.5, 8.0).unwrap());
+    let alice =
+        Actor { entity: Entity::new("alice", EntityKind::Person, Pose2::new(6.0, 4.0, 0.0)), track: None };
+    let tasks = vec![TaskWindow { task: Task::new(TaskKind::Follow, "alice"), from: None, to: None }];
+    let timeline = Timeline::new(vec![alice], tasks).unwrap();
+    let mut live = Live::new(&g, &cost, following(Phi::Product), LiveParams::default()).unwrap();
+    let mut seen = Vec::new();
+    for k in 0..3 {
+        let s = timeline.at(k as f64).unwrap();
+        let tick = live
+            .tick_with(&s, Pose2::new(1.0, 1.0, 0.0), &mut |goal, changed| {
+                seen.push((goal.as_ref().ok().map(|g| g.area), changed))
+            })
+            .unwrap();
+        assert_eq!(seen[k], (tick.goal.as_ref().ok().map(|g| g.area), tick.goal_changed));
+    }
+    assert_eq!(seen.iter().map(|s| s.1).collect::<Vec<_>>(), [true, false, false]);
+}

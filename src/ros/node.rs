@@ -421,12 +421,24 @@ pub fn run(
             if grid.locate(robot.position()).is_none() {
                 warn("off-map", format!("robot at ({:.2}, {:.2}) is off the map", robot.x, robot.y), log);
             }
-            let tick = live.tick(&state, robot)?;
+            // β goes out the moment it is chosen; the path and the maps follow the tick.
+            let mut sent = false;
+            let tick = live.tick_with(&state, robot, &mut |goal, changed| {
+                if let (Ok(g), Some(task)) = (goal, state.primary())
+                    && (changed || first)
+                {
+                    publish_goal(&mut node, p, &mut poses, task, g.pose, t, log);
+                    sent = true;
+                }
+            })?;
             summary.ticks += 1;
             summary.goals += usize::from(tick.goal.is_ok());
             summary.goal_changes += usize::from(tick.goal_changed && tick.goal.is_ok());
             on_tick(&tick, state.tasks());
-            publish_tick(&mut node, p, grid, &live, &tick, t, first, &mut grids, &mut poses, &mut paths, log);
+            if !sent && let (Ok(g), Some(task), true) = (&tick.goal, &tick.task, tick.goal_changed || first) {
+                publish_goal(&mut node, p, &mut poses, task, g.pose, t, log);
+            }
+            publish_tick(&mut node, p, grid, &live, &tick, t, first, &mut grids, &mut paths, log);
             first = false;
         }
     }
@@ -550,7 +562,33 @@ fn world_unknown(world: &World) -> crate::space::UnknownPolicy {
     }
 }
 
-/// β first (the latency that matters), then the path, then the maps that changed.
+/// β on `--goal-topic` (for nav2) and on the task's own topic.
+fn publish_goal(
+    node: &mut Node,
+    p: &NodeParams,
+    poses: &mut Outputs<msg::PoseStamped>,
+    task: &Task,
+    goal: crate::geom::Pose2,
+    t: f64,
+    log: &mut dyn FnMut(&str),
+) {
+    let frame = &p.global_frame;
+    if let Some(topic) = &p.goal_topic
+        && let Err(e) = poses.publish(node, topic, &qos_reliable(), msg::pose_stamped(goal, t, frame))
+    {
+        log(&e);
+    }
+    if let Err(e) = poses.publish(
+        node,
+        &format!("{}/goal", task_topic(task)),
+        &qos_latched(),
+        msg::pose_stamped(goal, t, frame),
+    ) {
+        log(&e);
+    }
+}
+
+/// The path, then the maps that changed (β went out before, [`publish_goal`]).
 #[allow(clippy::too_many_arguments)]
 fn publish_tick(
     node: &mut Node,
@@ -561,7 +599,6 @@ fn publish_tick(
     t: f64,
     first: bool,
     grids: &mut Outputs<OccupancyGrid>,
-    poses: &mut Outputs<msg::PoseStamped>,
     paths: &mut Outputs<msg::Path>,
     log: &mut dyn FnMut(&str),
 ) {
@@ -573,19 +610,6 @@ fn publish_tick(
             log(&e);
         }
     };
-    if let Ok(goal) = &tick.goal
-        && (tick.goal_changed || first)
-    {
-        if let Some(topic) = &p.goal_topic {
-            report(poses.publish(node, topic, &qos_reliable(), msg::pose_stamped(goal.pose, t, frame)));
-        }
-        report(poses.publish(
-            node,
-            &format!("{root}/goal"),
-            &qos_latched(),
-            msg::pose_stamped(goal.pose, t, frame),
-        ));
-    }
     if let (Some(path), true) = (&tick.path, tick.replanned || tick.goal_changed || first) {
         let heading = tick.goal.as_ref().ok().map(|g| g.pose.heading);
         let pts = path_poses(grid, &path.areas, heading);
