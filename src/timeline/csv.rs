@@ -27,6 +27,9 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<(String, Track)>, FormatError
     };
     let mut order: Vec<String> = Vec::new();
     let mut keys: BTreeMap<String, (Vec<Keyframe>, Vec<usize>)> = BTreeMap::new();
+    // A UTF-8 byte order mark is not part of the first field.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut first = true;
     for (k, raw) in text.lines().enumerate() {
         let line = k + 1;
         let row = raw.trim();
@@ -34,8 +37,13 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<(String, Track)>, FormatError
             continue;
         }
         let fields: Vec<&str> = row.split(',').map(str::trim).collect();
-        if order.is_empty() && keys.is_empty() && fields[0].parse::<f64>().is_err() {
-            continue; // a header
+        // Only the first row may be the header, and only the header `t,id,x,y[,heading]`.
+        let header = ["t", "id", "x", "y", "heading"];
+        let is_header = fields.len() >= 4
+            && fields.len() <= 5
+            && fields.iter().zip(header).all(|(f, h)| f.eq_ignore_ascii_case(h));
+        if std::mem::replace(&mut first, false) && is_header {
+            continue;
         }
         if !(4..=5).contains(&fields.len()) {
             return Err(at(line, 1, format!("expected t,id,x,y[,heading], got {} fields", fields.len())));
@@ -47,11 +55,19 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<(String, Track)>, FormatError
             })
         };
         let t = number(0, "t")?;
+        if t.abs() > super::MAX_TIME {
+            return Err(at(line, 1, format!("t must be within ±1e12 s, got {t}")));
+        }
         let id = fields[1];
         if id.is_empty() {
             return Err(at(line, column(1), "the id is empty".into()));
         }
         let (x, y) = (number(2, "x")?, number(3, "y")?);
+        for (i, v) in [(2, x), (3, y)] {
+            if v.abs() > super::MAX_COORDINATE {
+                return Err(at(line, column(i), format!("a position must be within ±1e7 m, got {v}")));
+            }
+        }
         let heading =
             if fields.len() == 5 && !fields[4].is_empty() { Some(number(4, "heading")?) } else { None };
         let entry = keys.entry(id.to_string()).or_insert_with(|| {
@@ -107,5 +123,15 @@ mod tests {
         assert!(parse("0,a,0\n", "p.csv").is_err());
         assert!(parse("0,a,nan,0\n", "p.csv").is_err());
         assert!(parse("t,id,x,y\n", "p.csv").is_err(), "no rows");
+        // A byte order mark keeps the first row; only the header is skipped, and only first.
+        assert_eq!(parse("\u{feff}0,a,0,0\n1,a,1,0\n", "p.csv").unwrap()[0].1.keyframes().len(), 2);
+        let e = parse("5x,bob,1,2\n6,bob,1,2\n", "p.csv").unwrap_err();
+        assert_eq!((e.line, e.column), (1, 1), "{e}");
+        let e = parse("t,id,x,y\ngarbage,,,\n0,a,0,0\n", "p.csv").unwrap_err();
+        assert_eq!(e.line, 2, "{e}");
+        let e = parse("5,bob,1e308,6\n", "p.csv").unwrap_err();
+        assert!(e.to_string().starts_with("p.csv:1:"), "{e}");
+        let e = parse("1e308,bob,1,6\n", "p.csv").unwrap_err();
+        assert!(e.message.contains("±1e12"), "{e}");
     }
 }

@@ -19,6 +19,13 @@ use crate::geom::{Point2, Pose2, angle_diff, wrap_angle};
 use crate::state::{Entity, StateError, Task, WorldState};
 use serde::Deserialize;
 
+/// Largest |time| of a keyframe, a task window or a CSV track row, seconds (about 31 700
+/// years): beyond it, times lose the millisecond in an f64 and spans overflow tick counts.
+pub const MAX_TIME: f64 = 1e12;
+
+/// Largest |x| or |y| of a keyframe or a CSV track row, metres (10 000 km: any map on Earth).
+pub const MAX_COORDINATE: f64 = 1e7;
+
 /// One keyframe of a track: where the entity is at time t.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -69,8 +76,32 @@ pub enum TimelineError {
         /// The previous time.
         before: f64,
     },
+    /// A keyframe time beyond ±[`MAX_TIME`].
+    #[error("track of '{id}': keyframe {index} at t = {t} is beyond ±1e12 s")]
+    TimeRange {
+        /// The entity.
+        id: String,
+        /// Keyframe position.
+        index: usize,
+        /// Its time.
+        t: f64,
+    },
+    /// A keyframe position beyond ±[`MAX_COORDINATE`].
+    #[error("track of '{id}': keyframe {index} at ({x}, {y}) is beyond ±1e7 m")]
+    PlaceRange {
+        /// The entity.
+        id: String,
+        /// Keyframe position.
+        index: usize,
+        /// x.
+        x: f64,
+        /// y.
+        y: f64,
+    },
     /// A window whose end comes before its start, or with a non-finite bound.
-    #[error("task {index} ({target}): window from {from} to {to} is not a finite interval with from ≤ to")]
+    #[error(
+        "task {index} ({target}): window from {from} to {to} is not an interval with from ≤ to within ±1e12 s"
+    )]
     BadWindow {
         /// Task position.
         index: usize,
@@ -106,6 +137,12 @@ impl Track {
                 if !v.is_finite() {
                     return Err(bad(what));
                 }
+            }
+            if k.t.abs() > MAX_TIME {
+                return Err(TimelineError::TimeRange { id: id.into(), index, t: k.t });
+            }
+            if k.x.abs() > MAX_COORDINATE || k.y.abs() > MAX_COORDINATE {
+                return Err(TimelineError::PlaceRange { id: id.into(), index, x: k.x, y: k.y });
             }
             if k.heading.is_some_and(|h| !h.is_finite()) {
                 return Err(bad("heading"));
@@ -231,7 +268,8 @@ impl Timeline {
         }
         for (index, w) in tasks.iter().enumerate() {
             let (from, to) = (w.from.unwrap_or(f64::NEG_INFINITY), w.to.unwrap_or(f64::INFINITY));
-            let finite = w.from.is_none_or(f64::is_finite) && w.to.is_none_or(f64::is_finite);
+            let sane = |v: f64| v.is_finite() && v.abs() <= MAX_TIME;
+            let finite = w.from.is_none_or(sane) && w.to.is_none_or(sane);
             if !finite || from > to {
                 return Err(TimelineError::BadWindow { index, target: w.task.target.clone(), from, to });
             }

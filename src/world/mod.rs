@@ -314,7 +314,12 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
     for e in &w.entities {
         let here = |m: String| at(&format!("\"{}\"", e.id), format!("entity '{}': {m}", e.id));
         let (pose, track) = match (&e.track, e.pose) {
-            (Some(t), _) => {
+            (Some(_), Some(_)) => {
+                return Err(here(
+                    "give a `pose` or a `track`, not both (a track gives the pose at every time)".into(),
+                ));
+            }
+            (Some(t), None) => {
                 let track =
                     Track::new(&e.id, t.keyframes.clone(), t.hold).map_err(|err| here(err.to_string()))?;
                 let (first, _) = track.span();

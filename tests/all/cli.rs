@@ -171,6 +171,14 @@ fn play_refuses_bad_arguments_with_exit_2() {
         (vec!["--from", "20", "--to", "10"], "comes before"),
         (vec!["--speed=-1"], "speed"),
         (vec!["--margin", "2"], "switch_margin"),
+        // Negative numbers reach their own check, which says what is allowed.
+        (vec!["--rate", "-1"], "--rate must be in [0.001, 1000]"),
+        (vec!["--speed", "-1"], "speed"),
+        (vec!["--rate", "1e9", "--to", "11"], "--rate must be in"),
+        (vec!["--rate", "1e-320"], "--rate must be in"),
+        // Work without bounds is refused before anything is allocated.
+        (vec!["--to", "1e9"], "at most 1000000"),
+        (vec!["--from=-1e308"], "within ±1e12"),
     ] {
         let mut all = vec!["play", "worlds/office-day.ron"];
         all.extend_from_slice(&args);
@@ -179,6 +187,26 @@ fn play_refuses_bad_arguments_with_exit_2() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(want), "{args:?}: {err}");
     }
+}
+
+/// A reader that closes the pipe early (`stam play --json | head -1`) ends the program quietly.
+#[test]
+fn a_closed_pipe_ends_play_quietly() {
+    use std::io::Read as _;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
+        .args(["play", "worlds/office-day.ron", "--json", "--rate", "20"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("runs");
+    let mut first = [0u8; 64];
+    let mut stdout = child.stdout.take().expect("stdout");
+    stdout.read_exact(&mut first).expect("a first line");
+    drop(stdout);
+    let out = child.wait_with_output().expect("ends");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "exit {:?}: {err}", out.status.code());
+    assert!(!err.contains("error"), "{err}");
 }
 
 #[test]

@@ -205,10 +205,31 @@ pub(crate) fn bad_at(e: stam::formats::FormatError) -> anyhow::Error {
     BadInput(msg).into()
 }
 
+/// Every option and argument that takes a value accepts a negative number (`--rate -1` is then
+/// refused by its own check, saying what is allowed, not by the parser's "unexpected argument").
+fn negatives(cmd: clap::Command) -> clap::Command {
+    cmd.mut_args(|a| if a.get_action().takes_values() { a.allow_negative_numbers(true) } else { a })
+        .mut_subcommands(negatives)
+}
+
+/// Whether the error is a closed stdout (as in `stam play --json | head -1`).
+fn broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    use clap::{CommandFactory, FromArgMatches};
+    let matches = negatives(Cli::command()).get_matches();
+    let cli = match Cli::from_arg_matches(&matches) {
+        Ok(c) => c,
+        Err(e) => e.exit(),
+    };
     match run(cli) {
         Ok(code) => code,
+        // The reader went away: nothing more to say, and nothing went wrong.
+        Err(e) if broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
             if e.downcast_ref::<BadInput>().is_some() { ExitCode::from(2) } else { ExitCode::from(1) }

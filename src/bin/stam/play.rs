@@ -12,14 +12,15 @@ use std::process::ExitCode;
 pub struct PlayArgs {
     /// The world (RON).
     world: PathBuf,
-    /// First tick's time, seconds (default: the world's `time`).
+    /// First tick's time, seconds (default: the world's `time`; within ±1e12). At most
+    /// 1 000 000 ticks from --from to --to.
     #[arg(long)]
     from: Option<f64>,
     /// Last tick's time, seconds (default: the end of the last track or task window, else
     /// 10 s after --from).
     #[arg(long)]
     to: Option<f64>,
-    /// Ticks per second.
+    /// Ticks per second, in [0.001, 1000].
     #[arg(long, default_value_t = 10.0)]
     rate: f64,
     /// `drive`: the robot drives along its path; `fixed`: it stays where it starts.
@@ -72,11 +73,21 @@ pub(crate) fn line(tick: &Tick, areas: usize) -> serde_json::Value {
     })
 }
 
+/// Slowest and fastest `--rate`, ticks per second.
+const MIN_RATE: f64 = 1e-3;
+const MAX_RATE: f64 = 1e3;
+/// Most ticks one run makes.
+const MAX_TICKS: usize = 1_000_000;
+use stam::timeline::MAX_TIME;
+
 /// Runs `stam play`.
 pub fn play(a: PlayArgs) -> Result<ExitCode> {
     let w = stam::world::load(&a.world).map_err(bad_at)?;
-    if !(a.rate.is_finite() && a.rate > 0.0) {
-        return Err(bad(format!("--rate must be a finite number of ticks per second > 0, got {}", a.rate)));
+    if !(MIN_RATE..=MAX_RATE).contains(&a.rate) {
+        return Err(bad(format!(
+            "--rate must be in [{MIN_RATE}, {MAX_RATE}] ticks per second, got {}",
+            a.rate
+        )));
     }
     let from = a.from.unwrap_or(w.time);
     let end = w.timeline.span().map(|(_, b)| b).filter(|&b| b > from).unwrap_or(from + 10.0);
@@ -84,8 +95,19 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
     if !(from.is_finite() && to.is_finite()) {
         return Err(bad(format!("--from and --to must be finite, got {from} and {to}")));
     }
+    if from.abs() > MAX_TIME || to.abs() > MAX_TIME {
+        return Err(bad(format!("--from and --to must be within ±{MAX_TIME:e} s, got {from} and {to}")));
+    }
     if to < from {
         return Err(bad(format!("--to ({to}) comes before --from ({from})")));
+    }
+    // The count of ticks, checked before anything is allocated for them.
+    let count = (to - from) * a.rate + 1.0;
+    if count > MAX_TICKS as f64 {
+        return Err(bad(format!(
+            "--from {from} --to {to} at --rate {} makes {count:.0} ticks; at most {MAX_TICKS} (a shorter span or a lower rate)",
+            a.rate
+        )));
     }
     let drive = Drive { speed: a.speed, ..Drive::default() };
     drive.validate().map_err(bad)?;
