@@ -128,9 +128,9 @@ pub fn read(yaml_path: &Path, unknown: UnknownPolicy) -> Result<RosMap, FormatEr
 pub fn parse_yaml(text: &str, file: &str) -> Result<MapYaml, FormatError> {
     let yaml: MapYaml = from_yaml(text, file)?;
     let bad = |m: String| FormatError::new(file, m);
-    if !(yaml.resolution.is_finite() && yaml.resolution > 0.0) {
+    if !(MIN_RESOLUTION..=MAX_RESOLUTION).contains(&yaml.resolution) {
         return Err(bad(format!(
-            "resolution must be a positive number of metres per pixel, got {}",
+            "resolution must be in [{MIN_RESOLUTION}, {MAX_RESOLUTION}] metres per pixel, got {}",
             yaml.resolution
         )));
     }
@@ -142,9 +142,25 @@ pub fn parse_yaml(text: &str, file: &str) -> Result<MapYaml, FormatError> {
             return Err(bad(format!("{what} must be in [0, 1], got {v}")));
         }
     }
+    if yaml.free_thresh > yaml.occupied_thresh {
+        return Err(bad(format!(
+            "free_thresh ({}) must not be above occupied_thresh ({}): a pixel would be both",
+            yaml.free_thresh, yaml.occupied_thresh
+        )));
+    }
+    if let Negate::Int(n) = yaml.negate
+        && !(0..=1).contains(&n)
+    {
+        return Err(bad(format!("negate must be 0 or 1 (or false / true), got {n}")));
+    }
     mode_of(&yaml).map_err(bad)?;
     Ok(yaml)
 }
+
+/// The finest resolution a map may have, metres per pixel (0.1 mm).
+pub const MIN_RESOLUTION: f64 = 1e-4;
+/// The coarsest resolution a map may have, metres per pixel.
+pub const MAX_RESOLUTION: f64 = 100.0;
 
 fn mode_of(yaml: &MapYaml) -> Result<Mode, String> {
     match yaml.mode.as_deref() {
@@ -668,5 +684,23 @@ mod tests {
         let back = read(&d.join("a.yaml"), UnknownPolicy::Lethal).unwrap().grid;
         assert_eq!(back.cells()[0], Occupancy::Occupied, "no affordance: kept out");
         assert_eq!(back.cells()[n - 1], Occupancy::Free, "full affordance: free");
+    }
+
+    /// Thresholds the wrong way round, a `negate` other than 0/1 and resolutions no map has are
+    /// refused with what was expected.
+    #[test]
+    fn yamls_that_no_map_means_are_refused() {
+        let base = "image: m.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+        assert!(parse_yaml(base, "m.yaml").is_ok());
+        let e = parse_yaml(&base.replace("free_thresh: 0.196", "free_thresh: 0.9"), "m.yaml").unwrap_err();
+        assert!(e.to_string().contains("must not be above occupied_thresh"), "{e}");
+        let e = parse_yaml(&base.replace("negate: 0", "negate: 2"), "m.yaml").unwrap_err();
+        assert!(e.to_string().contains("negate must be 0 or 1"), "{e}");
+        for r in ["1e-300", "1e308", "0", "-1"] {
+            let e = parse_yaml(&base.replace("0.05", r), "m.yaml").unwrap_err();
+            assert!(e.to_string().contains("resolution must be in"), "{r}: {e}");
+        }
+        let e = parse_yaml(&base.replace("negate: 0\n", "negate: 0\nmode: scal\n"), "m.yaml").unwrap_err();
+        assert!(e.to_string().contains("mode must be trinary, scale or raw"), "{e}");
     }
 }

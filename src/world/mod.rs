@@ -392,12 +392,27 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
     }
     let task_layers = task_layers(&w, &library, timeline.tasks(), &at)?;
     let config = task_layers.config_for(state.tasks()).map_err(|e| at("tasks", e.to_string()))?;
-    // The robot must start on every representation.
+    // The robot must start on every representation, and on a grid in a cell it may be in.
     for (n, b, _) in &spaces {
-        if b.space().locate(r.pose.position()).is_none() {
+        let Some(a) = b.space().locate(r.pose.position()) else {
             return Err(at(
                 "pose",
                 format!("the robot at ({}, {}) is outside space '{n}'", r.pose.x, r.pose.y),
+            ));
+        };
+        if let Built::Grid(g) = b
+            && !g.passable(a)
+        {
+            let what = match g.cells()[a] {
+                crate::space::Occupancy::Unknown => "unknown space (the robot's `unknown` policy is Lethal)",
+                _ => "an occupied cell",
+            };
+            return Err(at(
+                "pose",
+                format!(
+                    "the robot at ({}, {}) starts in {what} of space '{n}': no path can leave it; move its `pose`",
+                    r.pose.x, r.pose.y
+                ),
             ));
         }
     }

@@ -25,7 +25,7 @@ pub enum MapCommand {
         /// needed, the origin is (0, 0) and pixels are read with map_server's default
         /// thresholds).
         map: PathBuf,
-        /// Metres per pixel of a bare image.
+        /// Metres per pixel of a bare image, in [0.0001, 100].
         #[arg(long)]
         resolution: Option<f64>,
         /// Folder for `rooms.png` (the rooms in colours, doors in red, the room graph in black)
@@ -90,8 +90,9 @@ fn load(map: &Path, resolution: Option<f64>) -> Result<GridSpace> {
             map.display()
         )));
     };
-    if !(res.is_finite() && res > 0.0) {
-        return Err(bad(format!("--resolution must be a positive number of metres per pixel, got {res}")));
+    let (lo, hi) = (rosmap::MIN_RESOLUTION, rosmap::MAX_RESOLUTION);
+    if !(lo..=hi).contains(&res) {
+        return Err(bad(format!("--resolution must be in [{lo}, {hi}] metres per pixel, got {res}")));
     }
     let file = map.display().to_string();
     let bytes = std::fs::read(map).map_err(|e| bad(format!("{file}: cannot read: {e}")))?;
