@@ -22,6 +22,9 @@ pub struct PeriodGrid {
     pub epoch: f64,
 }
 
+/// The most periods K of a grid (a week down to a minute is 10 080).
+pub const MAX_PERIODS: usize = 10_080;
+
 impl Default for PeriodGrid {
     fn default() -> Self {
         Self { period_max: 7.0 * 86_400.0, periods: 84, epoch: 0.0 }
@@ -29,19 +32,27 @@ impl Default for PeriodGrid {
 }
 
 impl PeriodGrid {
-    /// Checks T > 0, K ≥ 1 and a finite epoch.
+    /// Checks T in [1 s, 1e10 s] (about 317 years), K in 1..=[`MAX_PERIODS`], and an epoch
+    /// within ±1e12 s: the work of a fit grows with K, and a period or an epoch beyond these
+    /// no observation can resolve.
     pub fn validate(&self) -> Result<(), TemporalError> {
-        if !(self.period_max.is_finite() && self.period_max > 0.0) {
+        if !(1.0..=1e10).contains(&self.period_max) {
             return Err(TemporalError::Parameter(format!(
-                "the longest period must be a positive number of seconds, got {}",
+                "the longest period must be in [1, 1e10] seconds, got {}",
                 self.period_max
             )));
         }
-        if self.periods == 0 {
-            return Err(TemporalError::Parameter("the period grid needs K ≥ 1 periods, got 0".into()));
+        if !(1..=MAX_PERIODS).contains(&self.periods) {
+            return Err(TemporalError::Parameter(format!(
+                "the period grid needs K in 1..={MAX_PERIODS} periods, got {}",
+                self.periods
+            )));
         }
-        if !self.epoch.is_finite() {
-            return Err(TemporalError::Parameter(format!("the epoch must be finite, got {}", self.epoch)));
+        if !(self.epoch.is_finite() && self.epoch.abs() <= crate::timeline::MAX_TIME) {
+            return Err(TemporalError::Parameter(format!(
+                "the epoch must be within ±1e12 s, got {}",
+                self.epoch
+            )));
         }
         Ok(())
     }
@@ -464,6 +475,14 @@ mod tests {
         assert!(Fremen::new(grid, 1).is_err());
         let grid = PeriodGrid { period_max: -1.0, ..Default::default() };
         assert!(Fremen::new(grid, 1).is_err());
+        // Work and ranges no observation can use are refused before anything is allocated.
+        for grid in [
+            PeriodGrid { periods: 10_000_000, ..Default::default() },
+            PeriodGrid { period_max: 1e-320, ..Default::default() },
+            PeriodGrid { epoch: 1e308, ..Default::default() },
+        ] {
+            assert!(matches!(grid.validate(), Err(TemporalError::Parameter(_))), "{grid:?}");
+        }
         let mut m = Fremen::new(PeriodGrid::default(), 1).unwrap();
         assert!(m.add(&[(0.0, 1.5)]).is_err());
         assert!(m.add(&[(f64::NAN, 0.5)]).is_err());

@@ -189,6 +189,24 @@ fn play_refuses_bad_arguments_with_exit_2() {
     }
 }
 
+/// An output folder that cannot be one is refused before any work, with its path, exit 2.
+#[test]
+fn out_paths_are_checked_before_the_work() {
+    let dir = scratch("outpath");
+    let file = write(&dir, "taken", "a file");
+    for args in [
+        vec!["run", "worlds/apartment.ron", "--out", file.as_str()],
+        vec!["play", "worlds/apartment.ron", "--to", "1", "--out", file.as_str()],
+        vec!["run", "worlds/apartment.ron", "--out", "/proc/stam-no-such/x"],
+    ] {
+        let out = stam(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(args[args.len() - 1]), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}: results printed before the error");
+    }
+}
+
 /// A reader that closes the pipe early (`stam play --json | head -1`) ends the program quietly.
 #[test]
 fn a_closed_pipe_ends_play_quietly() {

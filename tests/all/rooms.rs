@@ -82,8 +82,9 @@ fn map_rooms_reads_a_bare_image_and_rejects_bad_input_with_exit_2() {
     assert!((door["x"].as_f64().expect("x") - 3.225).abs() < 0.15, "{door}");
     for (args, says) in [
         (vec!["map", "rooms", p], "needs --resolution"),
-        (vec!["map", "rooms", p, "--resolution", "0"], "--resolution must be a positive"),
-        (vec!["map", "rooms", p, "--resolution=-1"], "--resolution must be a positive"),
+        (vec!["map", "rooms", p, "--resolution", "0"], "--resolution must be in [0.0001, 100]"),
+        (vec!["map", "rooms", p, "--resolution", "-1"], "--resolution must be in [0.0001, 100]"),
+        (vec!["map", "rooms", p, "--resolution", "1e308"], "--resolution must be in [0.0001, 100]"),
         (vec!["map", "rooms", p, "--resolution", "0.05", "--min-room-area=-2"], "min_room_area"),
     ] {
         let out = stam(&args);

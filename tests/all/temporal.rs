@@ -117,9 +117,25 @@ fn temporal_commands_fit_predict_and_refuse_bad_files() {
         assert!(err.contains(name) && err.contains(needle), "{name}: {err}");
         assert!(!err.contains("panicked"), "{err}");
     }
-    let out = stam(&["temporal", "fit", o, "--periods", "0", "--out", m]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("K ≥ 1"));
+    // Work without bounds and numbers no observation can use are refused at once.
+    for (args, needle) in [
+        (vec!["fit", o, "--periods", "0", "--out", m], "K in 1..=10080"),
+        (vec!["fit", o, "--periods", "10000000", "--out", m], "K in 1..=10080"),
+        (vec!["fit", o, "--period-max", "1e-320", "--out", m], "longest period must be in"),
+        (vec!["fit", o, "--epoch", "1e308", "--out", m], "epoch must be within"),
+        (vec!["predict", m, "--from", "0", "--to", "10", "--step", "1e-320"], "at most 10000000"),
+        (vec!["predict", m, "--from", "0", "--to", "1e15", "--step", "1"], "within ±1e12 s"),
+        (vec!["predict", m, "--at=-1e308"], "within ±1e12 s"),
+    ] {
+        let mut all = vec!["temporal"];
+        all.extend_from_slice(&args);
+        let t0 = std::time::Instant::now();
+        let out = stam(&all);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(t0.elapsed().as_secs() < 10, "{args:?} took {:?}", t0.elapsed());
+    }
     let out = stam(&["temporal", "eval", m, "--times", tf, "--states", o]);
     assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
     std::fs::remove_dir_all(&dir).ok();

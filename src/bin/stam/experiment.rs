@@ -1,7 +1,7 @@
 //! `stam experiment following`: the paper's section 5, with its figures.
 
 use super::{bad, bad_at};
-use anyhow::{Context as _, Result};
+use anyhow::Result;
 use clap::{Args, Subcommand};
 use stam::experiment::{FollowingSetup, FollowingWorld, Method, Report};
 use stam::geom::{Point2, Pose2};
@@ -135,8 +135,7 @@ fn following(a: FollowingArgs) -> Result<ExitCode> {
     setup.held_out = a.held_out;
     setup.validate().map_err(|e| bad(format!("{e} (see stam experiment following --help)")))?;
     if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
+        crate::out_dir(dir)?;
     }
 
     let t0 = Instant::now();

@@ -187,6 +187,18 @@ use learn::LearnCommand;
 use map::MapCommand;
 use run::run_world;
 
+/// An output folder (`--out`), checked before any work: made if missing, refused (exit 2, with
+/// its path) when a file stands there or it cannot be made.
+pub(crate) fn out_dir(dir: &std::path::Path) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(bad(format!(
+            "{}: --out must be a folder, and a file of that name exists",
+            dir.display()
+        )));
+    }
+    std::fs::create_dir_all(dir).map_err(|e| bad(format!("{}: cannot create the folder: {e}", dir.display())))
+}
+
 pub(crate) fn bad(e: impl std::fmt::Display) -> anyhow::Error {
     BadInput(e.to_string()).into()
 }

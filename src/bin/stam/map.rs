@@ -57,6 +57,9 @@ pub fn run(command: MapCommand) -> Result<ExitCode> {
         MapCommand::Rooms { map, resolution, out, labels_out, min_room_area, door_min, door_max, json } => {
             let params = Params { min_room_area, door_width: (door_min, door_max), ..Params::default() };
             params.validate().map_err(bad)?;
+            if let Some(dir) = &out {
+                crate::out_dir(dir)?;
+            }
             let grid = load(&map, resolution)?;
             let seg = stam::segment::segment_grid(&grid, &params).map_err(bad)?;
             if let Some(dir) = &out {
@@ -109,7 +112,6 @@ fn load(map: &Path, resolution: Option<f64>) -> Result<GridSpace> {
 }
 
 fn write_out(dir: &Path, grid: &GridSpace, seg: &Segmentation) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| bad(format!("{}: cannot create: {e}", dir.display())))?;
     let labels = vec!["room".to_string(); seg.rooms.len()];
     let ron = stam::segment::export::rooms_block(seg, "rooms", &labels)?;
     let path = dir.join("rooms.ron");

@@ -62,7 +62,8 @@ pub(crate) fn line(tick: &Tick, areas: usize) -> serde_json::Value {
         "goal": goal,
         "reason": tick.goal.as_ref().err().map(|e| e.to_string()),
         "goal_changed": tick.goal_changed,
-        "path_length": tick.path.as_ref().map(|p| p.length),
+        // + 0.0: a path of length −0 (cut to nothing) reads 0.
+        "path_length": tick.path.as_ref().map(|p| p.length + 0.0),
         "replanned": tick.replanned,
         "expanded": tick.path.as_ref().filter(|_| tick.replanned).map(|p| p.expanded),
         "areas_evaluated": tick.stats.evaluated,
@@ -120,7 +121,7 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
     let dt = 1.0 / a.rate;
     let ticks = ((to - from) * a.rate + 1e-9).floor() as usize + 1;
     if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir)?;
+        crate::out_dir(dir)?;
     }
     let stem = a.out.as_ref().map(|d| d.join(format!("{}-play", w.name)));
     let every = frame_every(ticks);

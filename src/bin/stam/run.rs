@@ -146,6 +146,9 @@ pub fn run_world(
     }
     let indices: Vec<usize> = if all_spaces { (0..w.spaces.len()).collect() } else { vec![0] };
     let mut reports = Vec::new();
+    if let Some(dir) = out_dir {
+        crate::out_dir(dir)?;
+    }
     let Some(primary) = w.state.primary().cloned() else {
         return Err(bad(format!("no task is active at t = {} s", w.time)));
     };
@@ -170,7 +173,6 @@ pub fn run_world(
                 write_bag(b, &w, g, task, &outcome)?;
             }
             if let Some(dir) = out_dir {
-                std::fs::create_dir_all(dir)?;
                 let (space_name, built, cost) = &w.spaces[i];
                 let stem = format!("{}-{}-{}", w.name, task.target, space_name);
                 let goal = outcome.goal.as_ref().ok().map(|g| g.pose);

@@ -80,7 +80,7 @@ pub enum TemporalCommand {
 
 #[derive(Args)]
 pub struct FitArgs {
-    /// Number K of candidate periods T/1 … T/K.
+    /// Number K of candidate periods T/1 … T/K, in 1..=10080.
     #[arg(long, default_value_t = 84)]
     periods: usize,
     /// The longest period T, seconds.
@@ -227,6 +227,10 @@ fn load(path: &Path) -> Result<ModelSet> {
     ModelSet::load(path).map_err(bad_at)
 }
 
+/// Most times `predict` evaluates in one series.
+const MAX_SERIES: usize = 10_000_000;
+use stam::timeline::MAX_TIME;
+
 pub fn run(cmd: TemporalCommand) -> Result<ExitCode> {
     match cmd {
         TemporalCommand::Fit { obs, fit } => {
@@ -299,18 +303,23 @@ pub fn run(cmd: TemporalCommand) -> Result<ExitCode> {
         TemporalCommand::Predict { model, at, from, to, step, area, json } => {
             let set = load(&model)?;
             let times: Vec<f64> = match (at, from, to, step) {
-                (Some(t), ..) if t.is_finite() => vec![t],
+                (Some(t), ..) if t.is_finite() && t.abs() <= MAX_TIME => vec![t],
+                (Some(t), ..) => return Err(bad(format!("--at must be within ±1e12 s, got {t}"))),
                 (None, Some(a), Some(b), Some(s)) => {
-                    if !(a.is_finite() && b.is_finite() && s.is_finite() && s > 0.0 && b >= a) {
+                    let sane = |t: f64| t.is_finite() && t.abs() <= MAX_TIME;
+                    if !(sane(a) && sane(b) && s.is_finite() && s > 0.0 && b >= a) {
                         return Err(bad(format!(
-                            "--from {a} --to {b} --step {s}: need finite times, --to ≥ --from and a positive step"
+                            "--from {a} --to {b} --step {s}: need times within ±1e12 s, --to ≥ --from and a positive step"
                         )));
                     }
-                    let n = ((b - a) / s).floor() as usize + 1;
-                    if n > 10_000_000 {
-                        return Err(bad(format!("the series would have {n} times; at most 10⁷")));
+                    // Counted in f64 first: a tiny step makes the count overflow an integer.
+                    let n = ((b - a) / s).floor() + 1.0;
+                    if !(n <= MAX_SERIES as f64) {
+                        return Err(bad(format!(
+                            "--from {a} --to {b} --step {s} makes {n:e} times; at most {MAX_SERIES} (a larger --step)"
+                        )));
                     }
-                    (0..n).map(|i| a + i as f64 * s).collect()
+                    (0..n as usize).map(|i| a + i as f64 * s).collect()
                 }
                 _ => return Err(bad("give --at T, or --from T0 --to T1 --step S (finite numbers)")),
             };
