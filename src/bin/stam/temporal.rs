@@ -314,7 +314,7 @@ pub fn run(cmd: TemporalCommand) -> Result<ExitCode> {
                     }
                     // Counted in f64 first: a tiny step makes the count overflow an integer.
                     let n = ((b - a) / s).floor() + 1.0;
-                    if !(n <= MAX_SERIES as f64) {
+                    if !n.is_finite() || n > MAX_SERIES as f64 {
                         return Err(bad(format!(
                             "--from {a} --to {b} --step {s} makes {n:e} times; at most {MAX_SERIES} (a larger --step)"
                         )));
