@@ -71,6 +71,7 @@ impl Bag {
     pub fn create(path: &Path) -> Result<Self, FormatError> {
         let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "bag".into());
+        super::sweep_stale_temporaries(dir, &name);
         let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
         let file = std::fs::File::create(&tmp).map_err(|e| io(path, format!("cannot create: {e}")))?;
         let writer = mcap::WriteOptions::new()

@@ -18,8 +18,7 @@ pub const NODE_RADIUS: f64 = 0.5;
 /// Reads a route graph.
 pub fn read_route_graph(path: &Path) -> Result<TopoSpace, FormatError> {
     let file = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| FormatError::new(&file, format!("cannot read: {e}")))?;
+    let text = super::read_text(path, "a GeoJSON route graph")?;
     parse_route_graph(&text, &file)
 }
 

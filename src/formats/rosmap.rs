@@ -112,8 +112,7 @@ pub fn counts(grid: &GridSpace) -> Counts {
 /// Reads a map_server YAML and its image; unknown cells follow `unknown`.
 pub fn read(yaml_path: &Path, unknown: UnknownPolicy) -> Result<RosMap, FormatError> {
     let file = yaml_path.display().to_string();
-    let text = std::fs::read_to_string(yaml_path)
-        .map_err(|e| FormatError::new(&file, format!("cannot read: {e}")))?;
+    let text = super::read_text(yaml_path, "a map_server YAML")?;
     let yaml = parse_yaml(&text, &file)?;
     let dir = yaml_path.parent().unwrap_or(Path::new("."));
     let image = dir.join(&yaml.image);

@@ -95,8 +95,7 @@ struct Edge {
 /// The map's name and its graph.
 pub fn read_tmap2(path: &Path) -> Result<(Option<String>, TopoSpace), FormatError> {
     let file = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| FormatError::new(&file, format!("cannot read: {e}")))?;
+    let text = super::read_text(path, "a tmap2 YAML")?;
     parse_tmap2(&text, &file)
 }
 

@@ -33,8 +33,7 @@ const RIM: usize = 128;
 /// Reads the footprint of `link` (or the base link) from a URDF file.
 pub fn read_footprint(path: &Path, link: Option<&str>) -> Result<Footprint, FormatError> {
     let file = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| FormatError::new(&file, format!("cannot read: {e}")))?;
+    let text = super::read_text(path, "a URDF file")?;
     footprint_from_str(&text, &file, link)
 }
 
@@ -124,6 +123,37 @@ fn project(geometry: &urdf_rs::Geometry, at: &nalgebra::Isometry3<f64>) -> Optio
 /// costmap_2d footprints leave them out), in the base link's frame. Meshes are not read: they
 /// are skipped when other geometry remains, and a footprint of meshes only is an error that
 /// names them.
+/// The largest size or offset of a collision that the footprint takes, metres: beyond it the
+/// robot is no robot (and squares overflow).
+pub const MAX_EXTENT: f64 = 1000.0;
+
+/// A collision's numbers: sizes, radii and lengths finite in [0, [`MAX_EXTENT`]], its origin
+/// finite and within it.
+fn check_collision(c: &urdf_rs::Collision, link: &str) -> Result<(), String> {
+    let sane = |v: f64| v.is_finite() && (0.0..=MAX_EXTENT).contains(&v);
+    let (what, values): (&str, Vec<f64>) = match &c.geometry {
+        urdf_rs::Geometry::Box { size } => ("box size", size.iter().copied().collect()),
+        urdf_rs::Geometry::Cylinder { radius, length } | urdf_rs::Geometry::Capsule { radius, length } => {
+            ("radius and length", vec![*radius, *length])
+        }
+        urdf_rs::Geometry::Sphere { radius } => ("sphere radius", vec![*radius]),
+        _ => return Ok(()),
+    };
+    if !values.iter().all(|&v| sane(v)) {
+        return Err(format!(
+            "link '{link}': collision {what} must be finite numbers of metres in [0, {MAX_EXTENT}], got {values:?}"
+        ));
+    }
+    let o = &c.origin;
+    let origin: Vec<f64> = o.xyz.iter().chain(o.rpy.iter()).copied().collect();
+    if !origin.iter().all(|v| v.is_finite() && v.abs() <= MAX_EXTENT) {
+        return Err(format!(
+            "link '{link}': collision origin must be finite (within ±{MAX_EXTENT} m), got {origin:?}"
+        ));
+    }
+    Ok(())
+}
+
 pub fn footprint_from_str(text: &str, file: &str, link: Option<&str>) -> Result<Footprint, FormatError> {
     if let Some((line, column, what)) = unexpanded_xacro(text) {
         return Err(FormatError {
@@ -162,6 +192,7 @@ pub fn footprint_from_str(text: &str, file: &str, link: Option<&str>) -> Result<
     for (name, at) in rigid_group(&robot, &base) {
         let Some(l) = robot.links.iter().find(|l| l.name == name) else { continue };
         for c in &l.collision {
+            check_collision(c, &name).map_err(|m| FormatError::new(file, m))?;
             match project(&c.geometry, &(at * pose(&c.origin))) {
                 Some(p) => {
                     points.extend(p);
@@ -440,5 +471,33 @@ mod tests {
         assert!(e.message.contains("well-formed"), "{e}");
         assert_eq!(e.line, 3, "{e}");
         assert!(e.to_string().starts_with("bad.urdf:3:"), "{e}");
+    }
+
+    /// Sizes, radii and origins no robot has are refused with the link named, not turned into
+    /// an empty or infinite footprint.
+    #[test]
+    fn collision_numbers_out_of_range_are_refused() {
+        for geometry in [
+            r#"<box size="1e308 0.4 0.2"/>"#,
+            r#"<box size="nan 0.4 0.2"/>"#,
+            r#"<cylinder radius="-1" length="0.1"/>"#,
+            r#"<sphere radius="inf"/>"#,
+        ] {
+            let urdf = format!(
+                r#"<robot name="r"><link name="base_link"><collision><geometry>{geometry}</geometry></collision></link></robot>"#
+            );
+            let e = footprint_from_str(&urdf, "r.urdf", None).unwrap_err();
+            assert!(
+                e.to_string().contains("link 'base_link': collision") && e.to_string().contains("r.urdf"),
+                "{geometry}: {e}"
+            );
+        }
+        let urdf = r#"<robot name="r"><link name="base_link"><collision><origin xyz="nan 0 0"/><geometry><box size="1 1 1"/></geometry></collision></link></robot>"#;
+        assert!(
+            footprint_from_str(urdf, "r.urdf", None)
+                .unwrap_err()
+                .to_string()
+                .contains("origin must be finite")
+        );
     }
 }

@@ -12,8 +12,7 @@ use std::path::Path;
 /// line (and the column of the offending field).
 pub fn read_tracks_csv(path: &Path) -> Result<Vec<(String, Track)>, FormatError> {
     let file = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| FormatError::new(&file, format!("cannot read: {e}")))?;
+    let text = crate::formats::read_text(path, "a CSV of tracks")?;
     parse(&text, &file)
 }
 

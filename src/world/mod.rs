@@ -107,9 +107,7 @@ fn find(text: &str, needle: &str) -> (usize, usize) {
 
 /// Loads and checks a world file.
 pub fn load(path: &Path) -> Result<World, FormatError> {
-    let file = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| FormatError::new(&file, format!("cannot read: {e}")))?;
+    let text = crate::formats::read_text(path, "a world file (RON)")?;
     parse(&text, path)
 }
 
