@@ -116,13 +116,6 @@ fn project(geometry: &urdf_rs::Geometry, at: &nalgebra::Isometry3<f64>) -> Optio
     })
 }
 
-/// [`read_footprint`] from URDF text; `file` names it in errors.
-///
-/// The footprint is the convex hull of the floor projections of the collision geometry of the
-/// base link and of every link fixed to it (fixed joints only: wheels and arms move, and
-/// costmap_2d footprints leave them out), in the base link's frame. Meshes are not read: they
-/// are skipped when other geometry remains, and a footprint of meshes only is an error that
-/// names them.
 /// The largest size or offset of a collision that the footprint takes, metres: beyond it the
 /// robot is no robot (and squares overflow).
 pub const MAX_EXTENT: f64 = 1000.0;
@@ -154,6 +147,13 @@ fn check_collision(c: &urdf_rs::Collision, link: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// [`read_footprint`] from URDF text; `file` names it in errors.
+///
+/// The footprint is the convex hull of the floor projections of the collision geometry of the
+/// base link and of every link fixed to it (fixed joints only: wheels and arms move, and
+/// costmap_2d footprints leave them out), in the base link's frame. Meshes are not read: they
+/// are skipped when other geometry remains, and a footprint of meshes only is an error that
+/// names them.
 pub fn footprint_from_str(text: &str, file: &str, link: Option<&str>) -> Result<Footprint, FormatError> {
     if let Some((line, column, what)) = unexpanded_xacro(text) {
         return Err(FormatError {
