@@ -30,6 +30,59 @@ pub enum Signature {
     Learned(Learned),
     /// A temporal signature over FreMEn models; see [`Temporal`].
     Temporal(Temporal),
+    /// A signature kept in a library file (what `stam learn fit --out` writes), resolved when
+    /// a world is loaded: `File((path: "follow.ron", signature: Some("learned")))`.
+    File(SignatureFile),
+}
+
+/// Where a [`Signature::File`] is: a library file (relative to the world file) and, when it
+/// holds several, which signature.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SignatureFile {
+    /// The library file.
+    pub path: String,
+    /// The signature's name in it (default: its only one).
+    #[serde(default)]
+    pub signature: Option<String>,
+}
+
+impl SignatureFile {
+    /// The signature it names, read from `dir.join(path)`.
+    pub fn resolve(&self, dir: &Path) -> Result<Signature, LibraryError> {
+        let file = dir.join(&self.path);
+        let lib = Library::load(&file)?;
+        let io = |message: String| LibraryError::Io { path: file.display().to_string(), message };
+        let names: Vec<&str> = lib.signatures.keys().map(String::as_str).collect();
+        let found = match &self.signature {
+            Some(n) => {
+                lib.get(n).ok_or_else(|| io(format!("has no signature '{n}' (it has: {})", names.join(", "))))
+            }
+            None if lib.signatures.len() == 1 => {
+                lib.signatures.values().next().ok_or_else(|| io("is empty".into()))
+            }
+            None => Err(io(format!(
+                "holds {} signatures ({}): name one with `signature`",
+                names.len(),
+                names.join(", ")
+            ))),
+        }?;
+        if matches!(found, Signature::File(_)) {
+            return Err(io("names another file: a signature file must hold the signature itself".into()));
+        }
+        Ok(found.clone())
+    }
+}
+
+/// A [`Signature::File`] that was not resolved (loaded through a world, it always is).
+struct Unresolved;
+
+impl Affordance for Unresolved {
+    fn prepare<'a>(&'a self, _ctx: &Context<'a>) -> Result<Box<dyn Evaluator + 'a>, AffordanceError> {
+        Err(AffordanceError::Learned(
+            "a File signature must be resolved first (load the world that names it)".into(),
+        ))
+    }
 }
 
 impl Signature {
@@ -43,6 +96,7 @@ impl Signature {
             Signature::Semantic(s) => s,
             Signature::Learned(s) => s,
             Signature::Temporal(s) => s,
+            Signature::File(_) => &Unresolved,
         }
     }
     /// Checks the parameters.
@@ -57,6 +111,7 @@ impl Signature {
             // A mixture is checked when it is built or read.
             Signature::Learned(_) => Ok(()),
             Signature::Temporal(s) => s.validate(),
+            Signature::File(_) => Ok(()),
         }
     }
 }

@@ -381,6 +381,11 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
     // The library (reading the temporal signatures' model files) and the layers.
     let mut library = w.library.clone();
     for (n, s) in library.iter_mut() {
+        if let crate::library::Signature::File(f) = s {
+            *s = f
+                .resolve(dir)
+                .map_err(|e| at(&format!("\"{}\"", f.path), format!("signature '{n}': {e}")))?;
+        }
         if let crate::library::Signature::Temporal(t) = s {
             t.load(dir).map_err(|e| at(&format!("\"{}\"", t.models), format!("signature '{n}': {e}")))?;
         }

@@ -186,3 +186,46 @@ fn rosbot_urdf_loads_as_urdfdom_reads_it() {
         );
     }
 }
+
+/// A world names a learned signature by its file (what `stam learn fit --out` wrote) instead of
+/// pasting it; a file that holds several needs the name, a missing one is an error at its place.
+#[test]
+fn a_world_names_a_signature_by_its_file() {
+    let dir = std::env::temp_dir().join(format!("stam-sigfile-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let mut lib = stam::library::Library::default();
+    let near = stam::library::Signature::DistanceBand(stam::affordance::DistanceBand {
+        min: 1.2,
+        max: 2.0,
+        soft: 0.6,
+    });
+    lib.insert("near", near.clone());
+    lib.save(&dir.join("one.ron")).expect("save");
+    lib.insert(
+        "far",
+        stam::library::Signature::DistanceBand(stam::affordance::DistanceBand {
+            min: 3.0,
+            max: 4.0,
+            soft: 0.5,
+        }),
+    );
+    lib.save(&dir.join("two.ron")).expect("save");
+    let path = root().join("worlds/apartment.ron");
+    let text = std::fs::read_to_string(&path).expect("apartment");
+    let with = |entry: &str| {
+        let t = text.replace(r#""follow-distance": DistanceBand((min: 1.2, max: 2.0, soft: 0.6)),"#, entry);
+        stam::world::parse(&t, &path)
+    };
+    let one = dir.join("one.ron").display().to_string();
+    let two = dir.join("two.ron").display().to_string();
+    let w = with(&format!(r#""follow-distance": File((path: "{one}")),"#)).expect("world");
+    let base = stam::world::load(&path).expect("apartment");
+    let (a, b) = (w.tick(0).expect("tick"), base.tick(0).expect("tick"));
+    assert_eq!(a.goal.map(|g| g.area), b.goal.map(|g| g.area), "the same signature, from its file");
+    let e = with(&format!(r#""follow-distance": File((path: "{two}")),"#)).err().expect("ambiguous");
+    assert!(e.to_string().contains("name one with `signature`"), "{e}");
+    assert!(with(&format!(r#""follow-distance": File((path: "{two}", signature: Some("near"))),"#)).is_ok());
+    let e = with(r#""follow-distance": File((path: "no-such.ron")),"#).err().expect("missing");
+    assert!(e.line > 0 && e.to_string().contains("no-such.ron"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
