@@ -89,6 +89,59 @@ impl TemporalModel {
         Ok(Self { fremen, histogram, span, selection })
     }
 
+    /// Checks a model read from a file: FreMEn's sums, an order within its periods, a 24-bin
+    /// histogram of means in [0, 1], a span of finite times in order, and an order choice whose
+    /// record agrees with the order used.
+    pub fn validate(&self) -> Result<(), TemporalError> {
+        let bad = |m: String| Err(TemporalError::Parameter(m));
+        self.fremen.validate()?;
+        if self.fremen.order > self.fremen.grid.periods {
+            return bad(format!(
+                "order {} is more than the model's {} periods",
+                self.fremen.order, self.fremen.grid.periods
+            ));
+        }
+        let h = &self.histogram;
+        if h.values.len() != 24 || !h.values.iter().all(|v| (0.0..=1.0).contains(v)) {
+            return bad(format!(
+                "the daily histogram needs 24 means in [0, 1], got {} ({})",
+                h.values.len(),
+                if h.values.iter().all(|v| (0.0..=1.0).contains(v)) {
+                    "in range"
+                } else {
+                    "some outside [0, 1] or NaN"
+                }
+            ));
+        }
+        if !(h.epoch.is_finite() && h.epoch.abs() <= crate::timeline::MAX_TIME) {
+            return bad(format!("the histogram's epoch must be within ±1e12 s, got {}", h.epoch));
+        }
+        let (a, b) = self.span;
+        if !(a.is_finite() && b.is_finite() && a <= b) {
+            return bad(format!(
+                "the span must be two finite times, the first not after the second, got ({a}, {b})"
+            ));
+        }
+        if let Some(sel) = &self.selection {
+            let ok = sel.chosen <= MAX_AUTO_ORDER
+                && sel.chosen < sel.mse.len()
+                && sel.mse.len() <= MAX_AUTO_ORDER + 1
+                && sel.mse.iter().all(|e| e.is_finite() && *e >= 0.0)
+                && sel.chosen == self.fremen.order
+                && sel.split_time.is_finite();
+            if !ok {
+                return bad(format!(
+                    "the order choice must pick the model's order ({}) among its ≤ {} finite errors, got chosen {} of {}",
+                    self.fremen.order,
+                    MAX_AUTO_ORDER + 1,
+                    sel.chosen,
+                    sel.mse.len()
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// p(t) by FreMEn at its order.
     pub fn predict(&self, t: f64) -> f64 {
         self.fremen.predict(t)
@@ -117,6 +170,32 @@ fn tail_errors(f: &Fremen, tail: &[(f64, f64)]) -> Vec<f64> {
     sq.iter().map(|e| e / tail.len().max(1) as f64).collect()
 }
 
+/// A map whose keys appear once each (serde's own keeps the last of a repeated key).
+fn unique_keys<'de, D, V>(d: D) -> Result<BTreeMap<String, V>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    V: Deserialize<'de>,
+{
+    struct Unique<V>(std::marker::PhantomData<V>);
+    impl<'de, V: Deserialize<'de>> serde::de::Visitor<'de> for Unique<V> {
+        type Value = BTreeMap<String, V>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a map of area names to models")
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+            let mut out = BTreeMap::new();
+            while let Some((k, v)) = map.next_entry::<String, V>()? {
+                if out.contains_key(&k) {
+                    return Err(serde::de::Error::custom(format!("the area '{k}' has two models")));
+                }
+                out.insert(k, v);
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_map(Unique(std::marker::PhantomData))
+}
+
 /// Version of the model file written by [`ModelSet::save`].
 pub const MODELS_VERSION: u32 = 1;
 
@@ -129,7 +208,9 @@ pub struct ModelSet {
     /// Where the observations came from, in words.
     #[serde(default)]
     pub source: String,
-    /// The model of each area (a room, a place, a label, a door).
+    /// The model of each area (a room, a place, a label, a door); a file naming an area twice
+    /// is refused.
+    #[serde(deserialize_with = "unique_keys")]
     pub models: BTreeMap<String, TemporalModel>,
 }
 
@@ -142,8 +223,7 @@ impl ModelSet {
     /// Reads a model file.
     pub fn load(path: &Path) -> Result<Self, FormatError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| FormatError::new(&file, format!("cannot read: {e}")))?;
+        let text = crate::formats::read_text(path, "a temporal model file (RON)")?;
         Self::parse(&text, &file)
     }
 
@@ -164,8 +244,19 @@ impl ModelSet {
                 ),
             ));
         }
+        let at = |needle: &str, message: String| {
+            let (line, column) = text
+                .lines()
+                .enumerate()
+                .find_map(|(i, l)| l.find(needle).map(|c| (i + 1, l[..c].chars().count() + 1)))
+                .unwrap_or((0, 0));
+            FormatError { file: file.into(), line, column, message }
+        };
+        if set.models.is_empty() {
+            return Err(at("models", "the file holds no model".into()));
+        }
         for (name, m) in &set.models {
-            m.fremen.validate().map_err(|e| FormatError::new(file, format!("model '{name}': {e}")))?;
+            m.validate().map_err(|e| at(&format!("\"{name}\""), format!("model '{name}': {e}")))?;
         }
         Ok(set)
     }
@@ -252,5 +343,51 @@ mod tests {
         let e = ModelSet::parse(&text.replacen("version: 1", "version: 7", 1), "m.ron").unwrap_err();
         assert!(e.message.contains("version 7"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Model files that load but mean nothing are refused, each with what was expected.
+    #[test]
+    fn model_files_that_mean_nothing_are_refused() {
+        let good =
+            TemporalModel::fit(PeriodGrid { periods: 8, ..Default::default() }, Order::Auto, &daily(3))
+                .unwrap();
+        assert!(good.validate().is_ok());
+        let broken: Vec<(&str, Box<dyn Fn(&mut TemporalModel)>)> = vec![
+            (
+                "24 means",
+                Box::new(|m| {
+                    m.histogram.values.pop();
+                }),
+            ),
+            ("24 means", Box::new(|m| m.histogram.values[3] = f64::NAN)),
+            ("24 means", Box::new(|m| m.histogram.values[3] = 1e308)),
+            ("24 means", Box::new(|m| m.histogram.values.clear())),
+            ("span", Box::new(|m| m.span = (m.span.1 + 1.0, m.span.0))),
+            ("span", Box::new(|m| m.span.0 = f64::NAN)),
+            (
+                "order choice",
+                Box::new(|m| {
+                    if let Some(s) = m.selection.as_mut() {
+                        s.chosen = 99
+                    }
+                }),
+            ),
+            ("more than the model's 8 periods", Box::new(|m| m.fremen.order = 100)),
+            ("longest period", Box::new(|m| m.fremen.grid.period_max = 1e-300)),
+        ];
+        for (want, f) in broken {
+            let mut m = good.clone();
+            f(&mut m);
+            let e = m.validate().unwrap_err();
+            assert!(e.to_string().contains(want), "{want}: {e}");
+        }
+        // Two models of one area, or none at all, in a file.
+        let set =
+            ModelSet::new("t", [("kitchen".to_string(), good.clone()), ("hall".to_string(), good)].into());
+        let text = ron::ser::to_string_pretty(&set, ron::ser::PrettyConfig::default()).unwrap();
+        let e = ModelSet::parse(&text.replace("\"hall\"", "\"kitchen\""), "m.ron").unwrap_err();
+        assert!(e.message.contains("two models") && e.line > 0, "{e}");
+        let e = ModelSet::parse("(version: 1, models: {})", "m.ron").unwrap_err();
+        assert!(e.message.contains("no model"), "{e}");
     }
 }

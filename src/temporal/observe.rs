@@ -21,8 +21,21 @@ fn read(path: &Path) -> Result<String, FormatError> {
         .map_err(|e| FormatError::new(path.display().to_string(), format!("cannot read: {e}")))
 }
 
-/// The fields of a line, with their 1-based columns, split at commas or whitespace.
+/// The fields of a line, with their 1-based columns: split at commas when the line has one
+/// (an empty field stays, and is then refused), else at whitespace.
 fn fields(line: &str) -> Vec<(usize, &str)> {
+    if line.contains(',') {
+        let mut col = 1;
+        return line
+            .split(',')
+            .map(|f| {
+                let lead = f.len() - f.trim_start().len();
+                let out = (col + lead, f.trim());
+                col += f.chars().count() + 1;
+                out
+            })
+            .collect();
+    }
     let mut out = Vec::new();
     let mut start = None;
     for (i, c) in line.char_indices().chain(std::iter::once((line.len(), ','))) {
@@ -93,8 +106,19 @@ pub fn parse_observations(text: &str, file: &str) -> Result<BTreeMap<String, Vec
             }
             _ => {}
         }
+        if let Some(&(column, _)) = f.iter().find(|(_, text)| text.is_empty()) {
+            return Err(err(column, "an empty field (expected `t state` or `t,area,state`)".into()));
+        }
         let t = number(file, n, f[0], "a time in seconds")?;
         let (area, s) = if f.len() == 2 { (SINGLE_AREA, f[1]) } else { (f[1].1, f[2]) };
+        if f.len() == 3 && area.parse::<f64>().is_ok() {
+            return Err(err(
+                f[1].0,
+                format!(
+                    "an area is named, not a number: got '{area}' (a `t state` line with one field too many?)"
+                ),
+            ));
+        }
         let s = state(file, n, s)?;
         let series = out.entry(area.to_string()).or_default();
         if let Some(&(last, _)) = series.last()
@@ -224,6 +248,14 @@ mod tests {
         assert!(err.message.contains("no observation"), "{err}");
         let err = e("nan 0\n");
         assert!(err.message.contains("number") || err.message.contains("finite"), "{err}");
+        // `t 0 1` is not an area named "0"; `t,,state` is not area "state".
+        let err = e("0 0 1\n");
+        assert_eq!((err.line, err.column), (1, 3), "{err}");
+        assert!(err.message.contains("not a number"), "{err}");
+        let err = e("60,,1\n");
+        assert_eq!((err.line, err.column), (1, 4), "{err}");
+        assert!(err.message.contains("empty field"), "{err}");
+        assert_eq!(parse_observations("0, door ,1\n60,door,0\n", "o.txt").unwrap()["door"].len(), 2);
     }
 
     #[test]
