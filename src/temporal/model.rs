@@ -352,7 +352,8 @@ mod tests {
             TemporalModel::fit(PeriodGrid { periods: 8, ..Default::default() }, Order::Auto, &daily(3))
                 .unwrap();
         assert!(good.validate().is_ok());
-        let broken: Vec<(&str, Box<dyn Fn(&mut TemporalModel)>)> = vec![
+        type Breakage = Box<dyn Fn(&mut TemporalModel)>;
+        let broken: Vec<(&str, Breakage)> = vec![
             (
                 "24 means",
                 Box::new(|m| {
