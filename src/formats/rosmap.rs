@@ -156,6 +156,18 @@ pub fn parse_yaml(text: &str, file: &str) -> Result<MapYaml, FormatError> {
     Ok(yaml)
 }
 
+/// The most pixels a map image may have (8192 × 8192: 400 m square at 5 cm).
+pub const MAX_PIXELS: usize = 1 << 26;
+
+/// A header token as it may be shown: at most 16 characters, control bytes escaped.
+fn shown(t: &str) -> String {
+    let mut s: String = t.chars().take(16).flat_map(char::escape_debug).collect();
+    if t.chars().count() > 16 {
+        s.push('…');
+    }
+    s
+}
+
 /// The finest resolution a map may have, metres per pixel (0.1 mm).
 pub const MIN_RESOLUTION: f64 = 1e-4;
 /// The coarsest resolution a map may have, metres per pixel.
@@ -266,6 +278,7 @@ struct Pixel {
 }
 
 /// A decoded map image, row 0 at the top.
+#[derive(Debug)]
 struct Pixels {
     width: usize,
     height: usize,
@@ -297,6 +310,19 @@ fn decode_image(bytes: &[u8], file: &str) -> Result<Pixels, FormatError> {
             alpha: None,
             max: pgm.maxval as f64,
         });
+    }
+    // The size from the header, before anything is decoded: a small file can hold a huge image.
+    let dims = image::io::Reader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .ok()
+        .and_then(|r| r.into_dimensions().ok());
+    if let Some((w, h)) = dims
+        && (w as usize).saturating_mul(h as usize) > MAX_PIXELS
+    {
+        return Err(FormatError::new(
+            file,
+            format!("{w} × {h} pixels: at most {MAX_PIXELS} pixels (64 M) a map"),
+        ));
     }
     let img = image::load_from_memory(bytes).map_err(|e| {
         FormatError::new(file, format!("cannot read the map image ({e}); expected PGM, PNG, BMP or JPEG"))
@@ -383,14 +409,14 @@ fn parse_pgm(b: &[u8], file: &str) -> Result<Pgm, FormatError> {
     };
     let magic = token(&mut pos).ok_or_else(|| bad("empty file; expected a PGM image (P5 or P2)".into()))?;
     if magic != "P5" && magic != "P2" {
-        return Err(bad(format!("'{magic}' is not a PGM image (expected P5 or P2)")));
+        return Err(bad(format!("'{}' is not a PGM image (expected P5 or P2)", shown(&magic))));
     }
     let num = |what: &str, pos: &mut usize| -> Result<u32, FormatError> {
         let t = token(pos).ok_or_else(|| bad(format!("header ends before the {what}")))?;
         t.parse::<u32>()
             .ok()
             .filter(|v| *v > 0)
-            .ok_or_else(|| bad(format!("{what} must be a positive whole number, found '{t}'")))
+            .ok_or_else(|| bad(format!("{what} must be a positive whole number, found '{}'", shown(&t))))
     };
     let width = num("width", &mut pos)? as usize;
     let height = num("height", &mut pos)? as usize;
@@ -398,7 +424,10 @@ fn parse_pgm(b: &[u8], file: &str) -> Result<Pgm, FormatError> {
     if maxval > 65535 {
         return Err(bad(format!("maximum value {maxval} is above 65535")));
     }
-    let n = width.checked_mul(height).ok_or_else(|| bad("image too large".into()))?;
+    let n = width
+        .checked_mul(height)
+        .filter(|&n| n <= MAX_PIXELS)
+        .ok_or_else(|| bad(format!("{width} × {height} pixels: at most {MAX_PIXELS} pixels (64 M) a map")))?;
     let pixels: Vec<u16> = if magic == "P5" {
         pos += 1; // the single whitespace after maxval
         let bpp = if maxval < 256 { 1 } else { 2 };
@@ -701,5 +730,34 @@ mod tests {
         }
         let e = parse_yaml(&base.replace("negate: 0\n", "negate: 0\nmode: scal\n"), "m.yaml").unwrap_err();
         assert!(e.to_string().contains("mode must be trinary, scale or raw"), "{e}");
+    }
+
+    /// A small file that holds a huge image is refused from its header; header tokens are shown
+    /// short and escaped.
+    #[test]
+    fn image_bombs_and_binary_headers_are_refused_briefly() {
+        let e = decode_image(b"P5\n100000 100000\n255\n", "big.pgm").unwrap_err();
+        assert!(e.to_string().contains("at most 67108864 pixels"), "{e}");
+        // A PNG whose header says 12 000 × 12 000 (the image crate reads the size first).
+        let mut png = Vec::new();
+        {
+            let img = image::GrayImage::new(1, 1);
+            image::DynamicImage::ImageLuma8(img)
+                .write_to(&mut std::io::Cursor::new(&mut png), image::ImageOutputFormat::Png)
+                .unwrap();
+        }
+        // IHDR width and height sit at bytes 16..24, its CRC (over type and data) at 29..33.
+        png[16..20].copy_from_slice(&12_000u32.to_be_bytes());
+        png[20..24].copy_from_slice(&12_000u32.to_be_bytes());
+        let crc = png[12..29].iter().fold(!0u32, |c, &b| {
+            (0..8).fold(c ^ b as u32, |c, _| if c & 1 == 1 { (c >> 1) ^ 0xEDB8_8320 } else { c >> 1 })
+        });
+        png[29..33].copy_from_slice(&(!crc).to_be_bytes());
+        let e = decode_image(&png, "big.png").unwrap_err();
+        assert!(e.to_string().contains("12000 × 12000 pixels: at most"), "{e}");
+        let mut junk = b"P5\n2 2\n".to_vec();
+        junk.extend(std::iter::repeat_n(0x07u8, 500));
+        let e = decode_image(&junk, "junk.pgm").unwrap_err();
+        assert!(e.to_string().len() < 200 && !e.to_string().contains('\u{7}'), "{e}");
     }
 }
