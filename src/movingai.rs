@@ -235,7 +235,9 @@ pub struct Report {
     pub repeats: usize,
     /// Median search time per problem, µs.
     pub median_us: f64,
-    /// Sum of the problems' search times, ms: the single-thread time of one pass.
+    /// Sum of the problems' search times, ms: the single-thread (CPU) time of one pass, above
+    /// `total_ms` when the problems ran on several threads. Named `search_cpu_ms` in JSON.
+    #[serde(rename = "search_cpu_ms")]
     pub search_ms: f64,
     /// Total areas expanded.
     pub expanded: u64,

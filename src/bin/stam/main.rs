@@ -262,6 +262,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             let grid = stam::movingai::read_map(&map).map_err(bad)?;
             let problems = stam::movingai::read_scenarios(&scen, &grid).map_err(bad)?;
+            if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+                eprintln!(
+                    "solving {} problems × {repeat} on {} threads …",
+                    problems.len(),
+                    rayon::current_num_threads()
+                );
+            }
             let report = stam::movingai::run_repeated(&grid, &problems, tolerance, repeat);
             if json {
                 say!("{}", serde_json::to_string_pretty(&report)?)?;
@@ -272,14 +279,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 say!("matched    {} (|error| ≤ {within})", report.matched)?;
                 say!("max error  {:.3e}", report.max_abs_error)?;
                 say!(
-                    "total      {:.1} ms   median {:.1} µs/problem   {} expansions",
+                    "total      {:.1} ms wall clock   median {:.1} µs/problem   {} expansions",
                     report.total_ms,
                     report.median_us,
                     report.expanded
                 )?;
                 if report.repeats > 1 {
                     say!(
-                        "timing     fastest of {} repeats per problem; {:.1} ms summed",
+                        "timing     fastest of {} repeats per problem; {:.1} ms of search summed over the problems (CPU time, on every thread)",
                         report.repeats,
                         report.search_ms
                     )?;

@@ -144,7 +144,13 @@ fn report(map: &Path, seg: &Segmentation, json: bool) -> Result<ExitCode> {
         say!("{}", serde_json::to_string_pretty(&v)?)?;
         return Ok(ExitCode::SUCCESS);
     }
-    say!("{}: {} rooms, {} doors", map.display(), seg.rooms.len(), seg.doors.len())?;
+    let (r, d) = (seg.rooms.len(), seg.doors.len());
+    say!(
+        "{}: {r} room{}, {d} door{}",
+        map.display(),
+        if r == 1 { "" } else { "s" },
+        if d == 1 { "" } else { "s" }
+    )?;
     for r in &seg.rooms {
         say!("  room {:>3}  {:>8.2} m²  centroid ({:.2}, {:.2})", r.id, r.area, r.centroid.x, r.centroid.y)?;
     }

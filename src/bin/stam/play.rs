@@ -216,6 +216,9 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
         b.finish().map_err(crate::bad_at)?;
     }
     if let Some(anim) = anim {
+        if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+            eprintln!("encoding the animation …");
+        }
         anim.finish()?;
     }
     if let Some(s) = &stem {
