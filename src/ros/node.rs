@@ -254,34 +254,22 @@ pub fn run(
     let ctx = Context::with_options(ContextOptions::new().domain_id(p.domain)).map_err(dds)?;
     let name = NodeName::new("/", &p.name).map_err(|e| RosError::Parameter(format!("{e:?}")))?;
     let mut node = ctx.new_node(name, NodeOptions::new().enable_rosout(false)).map_err(dds)?;
-    let mut map_sub: Subscription<OccupancyGrid> =
-        subscribe(&mut node, &p.map_topic, "nav_msgs", "OccupancyGrid", &qos_latched())?;
-    let mut people_sub: Subscription<People> =
-        subscribe(&mut node, &p.people_topic, "people_msgs", "People", &qos_best_effort())?;
-    let mut tf_sub: Subscription<TfMessage> =
-        subscribe(&mut node, "/tf", "tf2_msgs", "TFMessage", &qos_best_effort())?;
-    let mut tf_static_sub: Subscription<TfMessage> = subscribe(
-        &mut node,
-        "/tf_static",
-        "tf2_msgs",
-        "TFMessage",
-        &qos_latched().history(History::KeepLast { depth: 100 }),
-    )?;
-    let mut tasks_sub: Subscription<StringMsg> =
-        subscribe(&mut node, "/stam/tasks", "std_msgs", "String", &qos_reliable())?;
-    let mut clock_sub: Subscription<Clock> =
-        subscribe(&mut node, "/clock", "rosgraph_msgs", "Clock", &qos_best_effort())?;
+    let mut inputs = Inputs {
+        map: subscribe(&mut node, &p.map_topic, "nav_msgs", "OccupancyGrid", &qos_latched())?,
+        people: subscribe(&mut node, &p.people_topic, "people_msgs", "People", &qos_best_effort())?,
+        tf: subscribe(&mut node, "/tf", "tf2_msgs", "TFMessage", &qos_best_effort())?,
+        tf_static: subscribe(
+            &mut node,
+            "/tf_static",
+            "tf2_msgs",
+            "TFMessage",
+            &qos_latched().history(History::KeepLast { depth: 100 }),
+        )?,
+        tasks: subscribe(&mut node, "/stam/tasks", "std_msgs", "String", &qos_reliable())?,
+        clock: subscribe(&mut node, "/clock", "rosgraph_msgs", "Clock", &qos_best_effort())?,
+    };
     let mut poll = Poll::new().map_err(dds)?;
-    for (k, s) in [
-        (0usize, &mut map_sub as &mut dyn ros2_client::dds::rustdds::mio1::event::Source),
-        (1, &mut people_sub),
-        (2, &mut tf_sub),
-        (3, &mut tf_static_sub),
-        (4, &mut tasks_sub),
-        (5, &mut clock_sub),
-    ] {
-        poll.registry().register(s, Token(k), Interest::READABLE).map_err(dds)?;
-    }
+    inputs.register(&poll)?;
     let mut grids: Outputs<OccupancyGrid> = Outputs::new("nav_msgs", "OccupancyGrid");
     let mut poses: Outputs<msg::PoseStamped> = Outputs::new("geometry_msgs", "PoseStamped");
     let mut paths: Outputs<msg::Path> = Outputs::new("nav_msgs", "Path");
@@ -328,19 +316,7 @@ pub fn run(
                 return Ok(summary);
             }
             poll.poll(&mut events, Some(Duration::from_millis(100))).map_err(dds)?;
-            drain(
-                &map_sub,
-                &people_sub,
-                &tf_sub,
-                &tf_static_sub,
-                &tasks_sub,
-                &clock_sub,
-                world,
-                p,
-                &mut received,
-                &mut summary,
-                log,
-            );
+            inputs.drain(world, p, &mut received, &mut summary, log);
             if let Some(g) = received.new_map.take() {
                 let cost = costmap(&g, &world.inflation).to_vec();
                 current = Some((g, cost));
@@ -377,19 +353,7 @@ pub fn run(
             // Sleep until the next tick is due, or something arrives.
             let due = last_tick.map_or(Duration::ZERO, |l| period.saturating_sub(l.elapsed()));
             poll.poll(&mut events, Some(due.min(Duration::from_millis(100)))).map_err(dds)?;
-            drain(
-                &map_sub,
-                &people_sub,
-                &tf_sub,
-                &tf_static_sub,
-                &tasks_sub,
-                &clock_sub,
-                world,
-                p,
-                &mut received,
-                &mut summary,
-                log,
-            );
+            inputs.drain(world, p, &mut received, &mut summary, log);
             if let Some(g) = received.new_map.take() {
                 let cost = costmap(&g, &world.inflation).to_vec();
                 current = Some((g, cost));
@@ -444,112 +408,136 @@ pub fn run(
     }
 }
 
-/// Drains every subscription (edge-triggered polling: all that arrived).
-#[allow(clippy::too_many_arguments)]
-fn drain(
-    map: &Subscription<OccupancyGrid>,
-    people: &Subscription<People>,
-    tf: &Subscription<TfMessage>,
-    tf_static: &Subscription<TfMessage>,
-    tasks: &Subscription<StringMsg>,
-    clock: &Subscription<Clock>,
-    world: &World,
-    p: &NodeParams,
-    r: &mut Received,
-    summary: &mut Summary,
-    log: &mut dyn FnMut(&str),
-) {
-    fn skip(summary: &mut Summary, log: &mut dyn FnMut(&str), text: String) {
-        summary.skipped += 1;
-        log(&text);
-    }
-    loop {
-        match map.take() {
-            Ok(Some((m, _))) => match grid_from_msg(&m, world_unknown(world)) {
-                Ok(g) => {
-                    summary.maps += 1;
-                    log(&format!(
-                        "map {} × {} at {} m from {}",
-                        g.width(),
-                        g.height(),
-                        g.resolution(),
-                        p.map_topic
-                    ));
-                    r.new_map = Some(g);
-                }
-                Err(e) => skip(summary, log, format!("{}: {e}; map skipped", p.map_topic)),
-            },
-            Ok(None) => break,
-            Err(e) => {
-                skip(summary, log, format!("{}: {e:?}", p.map_topic));
-                break;
-            }
+/// The node's subscriptions.
+struct Inputs {
+    map: Subscription<OccupancyGrid>,
+    people: Subscription<People>,
+    tf: Subscription<TfMessage>,
+    tf_static: Subscription<TfMessage>,
+    tasks: Subscription<StringMsg>,
+    clock: Subscription<Clock>,
+}
+
+impl Inputs {
+    /// Every subscription wakes `poll`.
+    fn register(&mut self, poll: &Poll) -> Result<(), RosError> {
+        use ros2_client::dds::rustdds::mio1::event::Source;
+        let sources: [&mut dyn Source; 6] = [
+            &mut self.map,
+            &mut self.people,
+            &mut self.tf,
+            &mut self.tf_static,
+            &mut self.tasks,
+            &mut self.clock,
+        ];
+        for (k, s) in sources.into_iter().enumerate() {
+            poll.registry().register(s, Token(k), Interest::READABLE).map_err(dds)?;
         }
+        Ok(())
     }
-    for sub in [tf_static, tf] {
+
+    /// Drains every subscription (edge-triggered polling: all that arrived).
+    fn drain(
+        &self,
+        world: &World,
+        p: &NodeParams,
+        r: &mut Received,
+        summary: &mut Summary,
+        log: &mut dyn FnMut(&str),
+    ) {
+        let Inputs { map, people, tf, tf_static, tasks, clock } = self;
+        fn skip(summary: &mut Summary, log: &mut dyn FnMut(&str), text: String) {
+            summary.skipped += 1;
+            log(&text);
+        }
         loop {
-            match sub.take() {
-                Ok(Some((m, _))) => {
-                    for f in r.tf.insert(&m) {
-                        skip(
-                            summary,
-                            log,
-                            format!("tf: transform of '{f}' skipped (not finite, or its own parent)"),
-                        );
+            match map.take() {
+                Ok(Some((m, _))) => match grid_from_msg(&m, world_unknown(world)) {
+                    Ok(g) => {
+                        summary.maps += 1;
+                        log(&format!(
+                            "map {} × {} at {} m from {}",
+                            g.width(),
+                            g.height(),
+                            g.resolution(),
+                            p.map_topic
+                        ));
+                        r.new_map = Some(g);
                     }
-                }
+                    Err(e) => skip(summary, log, format!("{}: {e}; map skipped", p.map_topic)),
+                },
                 Ok(None) => break,
                 Err(e) => {
-                    skip(summary, log, format!("tf: {e:?}"));
+                    skip(summary, log, format!("{}: {e:?}", p.map_topic));
                     break;
                 }
             }
         }
-    }
-    loop {
-        match clock.take() {
-            Ok(Some((m, _))) => r.clock = Some(m.clock.seconds()),
-            Ok(None) => break,
-            Err(e) => {
-                skip(summary, log, format!("/clock: {e:?}"));
-                break;
+        for sub in [tf_static, tf] {
+            loop {
+                match sub.take() {
+                    Ok(Some((m, _))) => {
+                        for f in r.tf.insert(&m) {
+                            skip(
+                                summary,
+                                log,
+                                format!("tf: transform of '{f}' skipped (not finite, or its own parent)"),
+                            );
+                        }
+                    }
+                    Ok(None) => break,
+                    Err(e) => {
+                        skip(summary, log, format!("tf: {e:?}"));
+                        break;
+                    }
+                }
             }
         }
-    }
-    loop {
-        match people.take() {
-            Ok(Some((m, _))) => {
-                let t = now(p, r);
-                for why in r.people.update(&m, &r.tf, &p.global_frame, t) {
-                    skip(summary, log, format!("{}: {why}", p.people_topic));
+        loop {
+            match clock.take() {
+                Ok(Some((m, _))) => r.clock = Some(m.clock.seconds()),
+                Ok(None) => break,
+                Err(e) => {
+                    skip(summary, log, format!("/clock: {e:?}"));
+                    break;
                 }
-                r.people_arrived = true;
-            }
-            Ok(None) => break,
-            Err(e) => {
-                skip(summary, log, format!("{}: {e:?}", p.people_topic));
-                break;
             }
         }
-    }
-    loop {
-        match tasks.take() {
-            Ok(Some((m, _))) => match world.parse_tasks(&m.data, "/stam/tasks") {
-                Ok((windows, layers)) => {
-                    let ids: Vec<String> = windows.iter().map(|w| w.task.id()).collect();
-                    log(&format!(
-                        "/stam/tasks: now {}",
-                        if ids.is_empty() { "none".into() } else { ids.join(", ") }
-                    ));
-                    r.windows = windows;
-                    r.new_tasks = Some(layers);
+        loop {
+            match people.take() {
+                Ok(Some((m, _))) => {
+                    let t = now(p, r);
+                    for why in r.people.update(&m, &r.tf, &p.global_frame, t) {
+                        skip(summary, log, format!("{}: {why}", p.people_topic));
+                    }
+                    r.people_arrived = true;
                 }
-                Err(e) => skip(summary, log, format!("{e}; the previous tasks stay")),
-            },
-            Ok(None) => break,
-            Err(e) => {
-                skip(summary, log, format!("/stam/tasks: {e:?}"));
-                break;
+                Ok(None) => break,
+                Err(e) => {
+                    skip(summary, log, format!("{}: {e:?}", p.people_topic));
+                    break;
+                }
+            }
+        }
+        loop {
+            match tasks.take() {
+                Ok(Some((m, _))) => match world.parse_tasks(&m.data, "/stam/tasks") {
+                    Ok((windows, layers)) => {
+                        let ids: Vec<String> = windows.iter().map(|w| w.task.id()).collect();
+                        log(&format!(
+                            "/stam/tasks: now {}",
+                            if ids.is_empty() { "none".into() } else { ids.join(", ") }
+                        ));
+                        r.windows = windows;
+                        r.new_tasks = Some(layers);
+                    }
+                    Err(e) => skip(summary, log, format!("{e}; the previous tasks stay")),
+                },
+                Ok(None) => break,
+                Err(e) => {
+                    skip(summary, log, format!("/stam/tasks: {e:?}"));
+                    break;
+                }
             }
         }
     }

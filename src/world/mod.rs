@@ -105,6 +105,27 @@ fn find(text: &str, needle: &str) -> (usize, usize) {
     (0, 0)
 }
 
+/// RON text of a world (or of its parts) as `T`: `pose: (x: …)` for an optional pose as well as
+/// `Some(…)`; errors at RON's line and column in `file`.
+fn from_ron<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T, FormatError> {
+    let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+    options.from_str(text).map_err(|e| FormatError {
+        file: file.into(),
+        line: e.position.line,
+        column: e.position.col,
+        message: e.code.to_string(),
+    })
+}
+
+/// The task and window a task entry of a world file says.
+fn window_of(t: &schema::TaskSpec) -> TaskWindow {
+    TaskWindow {
+        task: Task { primary: t.primary, ..Task::new(t.kind, t.target.clone()) },
+        from: t.from,
+        to: t.to,
+    }
+}
+
 /// Loads and checks a world file.
 pub fn load(path: &Path) -> Result<World, FormatError> {
     let text = crate::formats::read_text(path, "a world file (RON)")?;
@@ -114,14 +135,7 @@ pub fn load(path: &Path) -> Result<World, FormatError> {
 /// [`load`] from text; `path` names the file and anchors relative paths.
 pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
     let file = path.display().to_string();
-    // `pose: (x: …)` for an optional pose, as well as `Some(…)`.
-    let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
-    let w: WorldFile = options.from_str(text).map_err(|e| FormatError {
-        file: file.clone(),
-        line: e.position.line,
-        column: e.position.col,
-        message: e.code.to_string(),
-    })?;
+    let w: WorldFile = from_ron(text, &file)?;
     // An error at the first occurrence of `needle`.
     let at = |needle: &str, message: String| {
         let (line, column) = find(text, needle);
@@ -356,15 +370,7 @@ pub fn parse(text: &str, path: &Path) -> Result<World, FormatError> {
     if w.tasks.is_empty() {
         return Err(at("tasks", "a world needs at least one task".into()));
     }
-    let windows: Vec<TaskWindow> = w
-        .tasks
-        .iter()
-        .map(|t| TaskWindow {
-            task: Task { primary: t.primary, ..Task::new(t.kind, t.target.clone()) },
-            from: t.from,
-            to: t.to,
-        })
-        .collect();
+    let windows: Vec<TaskWindow> = w.tasks.iter().map(window_of).collect();
     let timeline = Timeline::new(actors, windows).map_err(|e| {
         let needle = match &e {
             TimelineError::TargetAbsent { target, .. }
@@ -663,14 +669,7 @@ impl World {
     /// layers. Targets are not checked against the world's entities (a tracker may report them
     /// later); everything else is checked as [`load`] checks it. `name` names the text in errors.
     pub fn parse_tasks(&self, text: &str, name: &str) -> Result<(Vec<TaskWindow>, TaskLayers), FormatError> {
-        let options =
-            ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
-        let tasks: Vec<schema::TaskSpec> = options.from_str(text).map_err(|e| FormatError {
-            file: name.into(),
-            line: e.position.line,
-            column: e.position.col,
-            message: e.code.to_string(),
-        })?;
+        let tasks: Vec<schema::TaskSpec> = from_ron(text, name)?;
         let at = |needle: &str, message: String| {
             let (line, column) = find(text, needle);
             FormatError { file: name.into(), line, column, message }
@@ -683,11 +682,7 @@ impl World {
                     crate::timeline::TimelineError::BadWindow { index, target: t.target.clone(), from, to };
                 return Err(at(&format!("target: \"{}\"", t.target), e.to_string()));
             }
-            windows.push(TaskWindow {
-                task: Task { primary: t.primary, ..Task::new(t.kind, t.target.clone()) },
-                from: t.from,
-                to: t.to,
-            });
+            windows.push(window_of(t));
         }
         let file = WorldFile { tasks, ..self.file.clone() };
         let layers = task_layers(&file, &file.library, &windows, &at)?;
