@@ -92,6 +92,55 @@ pub fn library(data: &[u8]) {
     let _ = stam::library::Library::parse(&text(data), "fuzz.ron");
 }
 
+/// What a ROS 2 node receives on the wire (the first byte picks the type): a map, people or
+/// transforms in CDR, through the conversions `stam ros` applies to them.
+pub fn ros_wire(data: &[u8]) {
+    use stam::formats::msg;
+    use stam::ros::{PeopleTracker, TfBuffer, grid_from_msg};
+    let Some((&first, bytes)) = data.split_first() else { return };
+    let mut tf = TfBuffer::new();
+    match first % 3 {
+        0 => {
+            if let Ok(m) = msg::from_cdr::<msg::OccupancyGrid>(bytes)
+                && m.data.len() <= 1 << 16
+            {
+                let _ = grid_from_msg(&m, stam::space::UnknownPolicy::Lethal);
+            }
+        }
+        1 => {
+            if let Ok(m) = msg::from_cdr::<msg::People>(bytes) {
+                let mut people = PeopleTracker::new(1.0);
+                let _ = people.update(&m, &tf, "map", 0.0);
+                let _ = people.present(0.5);
+            }
+        }
+        _ => {
+            if let Ok(m) = msg::from_cdr::<msg::TfMessage>(bytes) {
+                let _ = tf.insert(&m);
+                let _ = tf.lookup("map", "base_link");
+            }
+        }
+    }
+}
+
+/// A task list as `/stam/tasks` carries it, composed with a bundled world's library.
+pub fn task_list(data: &[u8]) {
+    thread_local! {
+        static WORLD: Option<stam::world::World> =
+            stam::world::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../worlds/office.ron"))
+                .or_else(|_| stam::world::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/office.ron")))
+                .ok();
+    }
+    WORLD.with(|w| {
+        if let Some(w) = w
+            && let Ok((windows, layers)) = w.parse_tasks(&text(data), "fuzz-tasks")
+        {
+            let tasks: Vec<_> = windows.into_iter().map(|w| w.task).collect();
+            let _ = layers.config_for(&tasks);
+        }
+    });
+}
+
 /// A fuzz target: bytes in, no panic.
 pub type Target = fn(&[u8]);
 
@@ -110,4 +159,6 @@ pub const ALL: &[(&str, Target)] = &[
     ("temporal_obs", temporal_obs),
     ("temporal_models", temporal_models),
     ("library", library),
+    ("ros_wire", ros_wire),
+    ("task_list", task_list),
 ];

@@ -123,8 +123,7 @@ impl Bag {
         m: &T,
     ) -> Result<(), FormatError> {
         let (channel_id, sequence) = self.channel(topic, ty, text)?;
-        let mut data = vec![0x00, 0x01, 0x00, 0x00]; // CDR, little-endian
-        data.extend(cdr_encoding::to_vec::<T, byteorder::LittleEndian>(m).map_err(|e| io(&self.path, e))?);
+        let data = msg::to_cdr(m).map_err(|e| io(&self.path, e))?;
         let ns = msg::nanoseconds(t);
         let header = mcap::records::MessageHeader { channel_id, sequence, log_time: ns, publish_time: ns };
         let path = self.path.clone();
@@ -205,12 +204,7 @@ pub fn read_grids(bytes: &[u8], topic: &str) -> Result<Vec<msg::OccupancyGrid>, 
         if m.channel.topic != topic {
             continue;
         }
-        if m.data.len() < 4 || m.data[..2] != [0x00, 0x01] {
-            return Err(format!("{topic}: not little-endian CDR"));
-        }
-        let (g, _) = cdr_encoding::from_bytes::<msg::OccupancyGrid, byteorder::LittleEndian>(&m.data[4..])
-            .map_err(|e| e.to_string())?;
-        out.push(g);
+        out.push(msg::from_cdr::<msg::OccupancyGrid>(&m.data).map_err(|e| format!("{topic}: {e}"))?);
     }
     Ok(out)
 }

@@ -252,3 +252,22 @@ pub fn occupancy_grid(grid: &GridSpace, values: &[f32], t: f64, frame: &str) -> 
 fn occupancy(v: f32, cell: Occupancy) -> i8 {
     if v.is_nan() || cell == Occupancy::Unknown { -1 } else { (v.clamp(0.0, 1.0) * 100.0).round() as i8 }
 }
+
+/// A message from its serialized form on the wire (and in bags): the 4-byte encapsulation
+/// header (CDR, big- or little-endian), then the CDR fields.
+pub fn from_cdr<T: serde::de::DeserializeOwned>(bytes: &[u8]) -> Result<T, String> {
+    let (head, body) = bytes.split_at_checked(4).ok_or("shorter than the 4-byte encapsulation header")?;
+    match head[..2] {
+        [0x00, 0x01] => cdr_encoding::from_bytes::<T, byteorder::LittleEndian>(body).map(|(m, _)| m),
+        [0x00, 0x00] => cdr_encoding::from_bytes::<T, byteorder::BigEndian>(body).map(|(m, _)| m),
+        _ => return Err(format!("encapsulation {:02x}{:02x} is not plain CDR", head[0], head[1])),
+    }
+    .map_err(|e| e.to_string())
+}
+
+/// A message in its serialized form: little-endian CDR after the encapsulation header.
+pub fn to_cdr<T: Serialize>(m: &T) -> Result<Vec<u8>, String> {
+    let mut data = vec![0x00, 0x01, 0x00, 0x00];
+    data.extend(cdr_encoding::to_vec::<T, byteorder::LittleEndian>(m).map_err(|e| e.to_string())?);
+    Ok(data)
+}

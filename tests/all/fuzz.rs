@@ -29,6 +29,13 @@ fn seed(target: &str) -> Vec<u8> {
         "geojson" => br#"{"type":"FeatureCollection","features":[{"type":"Feature","id":1,"geometry":{"type":"Point","coordinates":[0,0]},"properties":{}}]}"#.to_vec(),
         "tracks_csv" => b"t,id,x,y,heading\n0,bob,1,2,0\n1,bob,2,2,0\n".to_vec(),
         "temporal_obs" => b"0,kitchen,1\n60,kitchen,0\n0,hall,0.5\n".to_vec(),
+        "ros_wire" => {
+            use stam::formats::msg;
+            let p = msg::Person { name: "bob".into(), position: msg::Point { x: 1.0, y: 2.0, z: 0.0 }, ..Default::default() };
+            let m = msg::People { header: msg::Header { frame_id: "map".into(), ..Default::default() }, people: vec![p] };
+            [vec![1u8], msg::to_cdr(&m).unwrap_or_default()].concat()
+        }
+        "task_list" => br#"[(kind: Follow, target: "visitor", primary: true), (kind: Avoid, target: "visitor", from: Some(3.0))]"#.to_vec(),
         _ => Vec::new(),
     }
 }
