@@ -4,6 +4,9 @@
 //!
 //! - `full`: every map recomputed over every area (a first tick);
 //! - `moved-0.1m`: the incremental tick after the people moved 0.1 m;
+//! - `first-tick` and `first-tick-horizon-2.5s`: a fresh `Live` and its first tick (β without
+//!   and with the horizon of `stam play`); the median of each stage over 15 such ticks is
+//!   printed first;
 //! - `costmap`: the inflated cost map of the whole map (exact distance transform and
 //!   costmap_2d's curve), against scipy in `benches/scripts/warehouse_peers.py`;
 //! - `fov` and `rays`: visibility from the target over the map within 10 m, by the field of
@@ -14,7 +17,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use stam::geom::Pose2;
-use stam::live::{Live, LiveParams};
+use stam::live::{Horizon, Live, LiveParams};
 use stam::space::{FieldOfView, Space};
 use std::hint::black_box;
 
@@ -56,6 +59,34 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.finish();
+    let mut cold = c.benchmark_group("warehouse-first-tick");
+    cold.sample_size(20);
+    for (name, horizon) in [("first-tick", 0.0), ("first-tick-horizon-2.5s", 2.5)] {
+        let params = LiveParams { horizon: Horizon::ahead(horizon), ..LiveParams::default() };
+        let first = || {
+            let mut live = Live::new(space, cost, world.config.clone(), params).expect("live");
+            live.tick(&state, world.robot).expect("tick")
+        };
+        let mut stages: Vec<[f64; 4]> = (0..15)
+            .map(|_| {
+                let t = first();
+                [t.times.maps, t.times.select, t.times.plan, t.times.total]
+            })
+            .collect();
+        let median = |k: usize, stages: &mut Vec<[f64; 4]>| {
+            stages.sort_by(|a, b| a[k].total_cmp(&b[k]));
+            stages[stages.len() / 2][k]
+        };
+        let [maps, select, plan, total] = [0, 1, 2, 3].map(|k| median(k, &mut stages));
+        let t = first();
+        eprintln!(
+            "{name}: median of 15 ticks: maps {maps:.1} ms, select {select:.1} ms, plan {plan:.1} ms, total {total:.1} ms; β area {:?}, path of {} areas",
+            t.goal.as_ref().map(|g| g.area).ok(),
+            t.path.as_ref().map_or(0, |p| p.areas.len())
+        );
+        cold.bench_function(name, |b| b.iter(|| black_box(first())));
+    }
+    cold.finish();
     let Some(grid) = space.as_grid() else { return };
     let mut inf = c.benchmark_group("warehouse-inflation");
     inf.sample_size(20);

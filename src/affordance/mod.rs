@@ -232,23 +232,36 @@ fn fill_all(ev: &dyn Evaluator, space: &dyn Space, out: &mut [f32]) {
     });
 }
 
-/// Scores the listed areas into `out`, in parallel for long lists (each value is computed
-/// alone, so the result is the same on any number of threads).
+/// Scores the listed areas into `out` (indexed by area).
 pub(crate) fn fill_areas(ev: &dyn Evaluator, space: &dyn Space, areas: &[AreaId], out: &mut [f32]) {
-    use rayon::prelude::*;
-    const PARALLEL: usize = 1 << 16;
     if areas.len() < PARALLEL {
         for &a in areas {
             out[a] = ev.value(a, space.centre(a));
         }
         return;
     }
-    let values: Vec<f32> = areas
-        .par_chunks(PARALLEL / 4)
-        .flat_map_iter(|c| c.iter().map(|&a| ev.value(a, space.centre(a))))
-        .collect();
+    let mut values = Vec::new();
+    values_at(ev, space, areas, &mut values);
     for (&a, v) in areas.iter().zip(values) {
         out[a] = v;
+    }
+}
+
+/// Past this many areas a list is scored in parallel.
+const PARALLEL: usize = 1 << 16;
+
+/// The scores of the listed areas, in their order, into `out` (cleared first); in parallel for
+/// long lists (each value is computed alone, so the result is the same on any number of
+/// threads).
+pub(crate) fn values_at(ev: &dyn Evaluator, space: &dyn Space, areas: &[AreaId], out: &mut Vec<f32>) {
+    use rayon::prelude::*;
+    out.clear();
+    if areas.len() < PARALLEL {
+        out.extend(areas.iter().map(|&a| ev.value(a, space.centre(a))));
+    } else {
+        out.par_extend(
+            areas.par_chunks(PARALLEL / 4).flat_map_iter(|c| c.iter().map(|&a| ev.value(a, space.centre(a)))),
+        );
     }
 }
 

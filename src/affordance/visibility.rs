@@ -34,6 +34,8 @@ struct Eval<'a> {
     grid: Option<&'a crate::space::GridSpace>,
     fov: std::sync::OnceLock<FieldOfView>,
     reach: f64,
+    /// The disc of the areas that will be asked ([`Evaluator::restrict`]), if promised.
+    towards: Option<(Point2, f64)>,
 }
 
 impl Evaluator for Eval<'_> {
@@ -47,7 +49,7 @@ impl Evaluator for Eval<'_> {
                 .fov
                 .get_or_init(|| {
                     let mut fov = FieldOfView::new();
-                    g.field_of_view(self.target, self.reach, &mut fov);
+                    g.field_of_view_towards(self.target, self.reach, self.towards, &mut fov);
                     fov
                 })
                 .visible(a),
@@ -64,6 +66,9 @@ impl Evaluator for Eval<'_> {
     /// The field of view need only reach the far side of the disc.
     fn restrict(&mut self, centre: Point2, radius: f64) {
         self.reach = self.reach.min(centre.dist(self.target) + radius);
+        if self.towards.is_none_or(|(_, r)| radius < r) {
+            self.towards = Some((centre, radius));
+        }
     }
     fn support(&self) -> Option<Support> {
         Some(Support { centre: self.target, radius: self.v.max_range, outside: 0.0 })
@@ -81,6 +86,7 @@ impl Affordance for Visibility {
             grid: ctx.space.as_grid(),
             fov: std::sync::OnceLock::new(),
             reach: self.max_range,
+            towards: None,
         }))
     }
 }

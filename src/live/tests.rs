@@ -332,3 +332,48 @@ fn a_patrol_goes_only_where_no_camera_watches_and_sees_it_all() {
     let seen = east.iter().filter(|&&a| sight.ever(a)).count();
     assert!(seen as f64 > 0.99 * east.len() as f64, "{seen} of {}", east.len());
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+    /// A first tick composes only where the layers wrote (the region of interest and the
+    /// constraints' supports): its maps equal, bit for bit, the definition evaluated at every
+    /// area: A_E = φ(A_E^1 … A_E^n), m = λ(1 − cost) + (1 − λ)·A_E, blocked where lethal or
+    /// cropped.
+    #[test]
+    fn a_first_tick_equals_the_maps_evaluated_everywhere(
+        alice in (1.5f64..10.5, 1.5f64..6.5, -3.1f64..3.1),
+        bob in (1.5f64..10.5, 1.5f64..6.5),
+        product in proptest::bool::ANY,
+    ) {
+        let g = room();
+        let cost = costmap(&g, &Inflation::new(0.15, 0.5, 8.0).unwrap());
+        let phi = if product { Phi::Product } else { Phi::WeightedGeometricMean(vec![1.0, 0.5, 1.0, 1.0]) };
+        let config = following(phi);
+        let people = vec![
+            Entity::new("alice", EntityKind::Person, Pose2::new(alice.0, alice.1, alice.2)),
+            Entity::new("bob", EntityKind::Person, Pose2::new(bob.0, bob.1, 0.0)),
+        ];
+        let state = WorldState::new(0.0, people, vec![Task::new(TaskKind::Follow, "alice")]).unwrap();
+        let mut live = Live::new(&g, &cost, config.clone(), LiveParams::default()).unwrap();
+        live.tick(&state, Pose2::new(5.0, 6.5, 0.0)).unwrap();
+        let task = state.primary().unwrap().clone();
+        let layers: Vec<_> = config
+            .layers
+            .iter()
+            .map(|l| {
+                let ctx = Context { space: &g, state: &state, task: l.task_or(&task) };
+                crate::affordance::evaluate(&*l.affordance, &ctx).unwrap()
+            })
+            .collect();
+        let maps = live.maps();
+        let lambda = config.lambda as f32;
+        for a in 0..g.len() {
+            let values: Vec<f32> = layers.iter().map(|m| m[a]).collect();
+            let composed = config.phi.combine(&values, config.unknown);
+            let cropped = config.layers.iter().zip(&values).any(|(l, &v)| l.crop_below.is_some_and(|c| v < c));
+            prop_assert_eq!(maps.composed()[a].to_bits(), composed.to_bits(), "A_E at {}", a);
+            prop_assert_eq!(maps.gain()[a].to_bits(), crate::gain::gain_at(cost[a], composed, lambda).to_bits(), "m at {}", a);
+            prop_assert_eq!(maps.blocked()[a], crate::space::is_lethal(cost[a]) || cropped, "blocked at {}", a);
+        }
+    }
+}

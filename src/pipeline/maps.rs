@@ -16,14 +16,24 @@
 //! on both ticks only the old and the new disc are written. A_E, m and the crop are then
 //! recomputed over the areas written. [`Maps::update`] with `full = true` recomputes everything
 //! instead; the two give the same maps (a property test over random tracks holds them to it).
+//!
+//! **A first tick** is no exception: fresh maps hold A_E = 0, m = λ(1 − cost) and the lethal
+//! crop, which is what every area outside the region of interest and the constraints' supports
+//! gets, so only the areas those hold are composed. The scoring layers keep their values over
+//! the region of interest only, and a constraint beside one over its support only
+//! ([`Maps::layer`] spreads them over the whole map on demand): a first tick over 1.7 M cells
+//! writes no map of that size but the gain and the crop. A property test holds a first tick to
+//! the definition evaluated at every area.
 
 use super::Config;
-use crate::affordance::{Context, Evaluator, Support, fill_areas};
+use super::positions::Positions;
+use crate::affordance::{Context, Evaluator, Support, fill_areas, values_at};
 use crate::error::Error;
 use crate::gain::gain_at;
 use crate::map::AreaMap;
 use crate::space::{AreaId, Space, is_lethal};
 use crate::state::{Task, WorldState};
+use std::borrow::Cow;
 
 /// A disc of the space and the areas whose centres it holds.
 #[derive(Debug, Clone, Default)]
@@ -40,10 +50,41 @@ impl Window {
     }
 }
 
+/// One layer's values.
+#[derive(Debug, Clone)]
+enum Values {
+    /// Every area's.
+    Dense(AreaMap),
+    /// Only the region of interest's, in the order of its areas (NaN elsewhere): a first tick
+    /// writes a few thousand values, not a map of millions.
+    Region(Vec<f32>),
+    /// A constraint's beside a region of interest: those of the areas of its support, the
+    /// constant `outside` elsewhere; `pos` finds an area in `areas`.
+    Support { outside: f32, areas: Vec<AreaId>, values: Vec<f32>, pos: Positions },
+}
+
+impl Values {
+    /// The value at `a`, given the region's positions.
+    #[inline]
+    fn at(&self, a: AreaId, roi_pos: &Positions) -> f32 {
+        match self {
+            Values::Dense(m) => m[a],
+            Values::Region(v) => roi_pos.get(a).map_or(f32::NAN, |k| v[k]),
+            Values::Support { outside, values, pos, .. } => pos.get(a).map_or(*outside, |k| values[k]),
+        }
+    }
+}
+
+impl Default for Values {
+    fn default() -> Self {
+        Values::Dense(AreaMap::default())
+    }
+}
+
 /// One layer's map and what it was computed from.
 #[derive(Debug, Clone, Default)]
 struct LayerState {
-    map: AreaMap,
+    values: Values,
     /// The support of the last evaluation.
     support: Option<Support>,
     /// The inputs of the last evaluation (bit patterns; `None`: unknown).
@@ -79,17 +120,27 @@ pub struct Maps {
     gain: AreaMap,
     blocked: Vec<bool>,
     roi: Window,
-    in_roi: Vec<bool>,
+    /// Where each area of the region of interest sits in its list.
+    roi_pos: Positions,
     has_roi: bool,
     dirty: Vec<AreaId>,
-    /// The last update recomputed every area (`dirty` is then empty).
+    /// The last update may have changed any area (`changed` is then `None`).
     all: bool,
-    /// Per area, the update that last recomposed it (to recompose each area once).
-    seen: Vec<u32>,
-    generation: u32,
+    /// A bit per area, set while an update lists the areas to recompose (each once); all
+    /// clear between updates.
+    seen: Vec<u64>,
     stats: UpdateStats,
     /// The values [`Maps::keep_out`] replaced: (area, A_E, m, blocked).
     kept_out: Vec<(AreaId, f32, f32, bool)>,
+}
+
+/// A map of `n` areas holding `values` at `areas` and `rest` elsewhere.
+fn spread(n: usize, rest: f32, areas: &[AreaId], values: &[f32]) -> AreaMap {
+    let mut m = AreaMap::filled(n, rest);
+    for (&a, &x) in areas.iter().zip(values) {
+        m[a] = x;
+    }
+    m
 }
 
 fn bits(v: Option<Vec<f64>>) -> Option<Vec<u64>> {
@@ -121,11 +172,19 @@ impl Maps {
         &self.blocked
     }
     /// A_E^i of layer `i` (NaN where it was not evaluated: outside the region of interest).
-    pub fn layer(&self, i: usize) -> Option<&AreaMap> {
-        self.layers.get(i).map(|l| &l.map)
+    /// A layer kept only over the region of interest is spread over a whole map here.
+    pub fn layer(&self, i: usize) -> Option<Cow<'_, AreaMap>> {
+        Some(match &self.layers.get(i)?.values {
+            Values::Dense(m) => Cow::Borrowed(m),
+            Values::Region(v) => Cow::Owned(spread(self.n, f32::NAN, &self.roi.areas, v)),
+            Values::Support { outside, areas, values, .. } => {
+                Cow::Owned(spread(self.n, *outside, areas, values))
+            }
+        })
     }
     /// The areas whose A_E, gain or crop the last update may have changed, each once; `None`
-    /// when it recomputed every area.
+    /// when any may have: it recomputed every area, or started from fresh maps (which hold
+    /// nothing of the last ones).
     pub fn changed(&self) -> Option<&[AreaId]> {
         (!self.all).then_some(&self.dirty[..])
     }
@@ -208,7 +267,7 @@ impl Maps {
         self.gain = AreaMap::from_vec(cost.iter().map(|&c| gain_at(c, 0.0, lambda)).collect());
         self.blocked = cost.iter().map(|&c| is_lethal(c)).collect();
         self.roi = Window::default();
-        self.in_roi = vec![false; n];
+        self.roi_pos = Positions::default();
         self.has_roi = false;
     }
 
@@ -229,7 +288,10 @@ impl Maps {
             return Err(Error::Parameter(format!("cost map has {} values for {n} areas", cost.len())));
         }
         let first = self.n != n || self.layers.len() != config.layers.len();
-        if first || full {
+        // Fresh maps hold what no layer has touched (A_E = 0, m = λ(1 − cost), blocked where
+        // lethal): only what the layers write needs composing, not every area.
+        let fresh = first || full;
+        if fresh {
             self.initialise(config, space, cost);
         }
         let mut evaluators: Vec<Box<dyn Evaluator + '_>> = config
@@ -264,12 +326,7 @@ impl Maps {
         self.has_roi = roi_disc.is_some();
         let roi_moved = !same_disc && (had_roi || self.has_roi);
         if roi_moved {
-            for &a in &old_roi.areas {
-                self.in_roi[a] = false;
-            }
-            for &a in &self.roi.areas {
-                self.in_roi[a] = true;
-            }
+            self.roi_pos.index(space, &self.roi.areas);
         }
         stats.region = if self.has_roi { self.roi.areas.len() } else { n };
         let mut dirty = std::mem::take(&mut self.dirty);
@@ -289,45 +346,75 @@ impl Maps {
             stats.layers_changed += 1;
             if restricted {
                 // Inside the region of interest only; NaN elsewhere.
-                if !st.valid || !st.restricted || st.map.len() != n {
-                    st.map = AreaMap::filled(n, f32::NAN);
-                    everything = true;
-                } else if st.over != self.roi.disc {
-                    // The areas that left the region (the others are written just below).
-                    for &a in old_roi.areas.iter().filter(|&&a| !self.in_roi[a]) {
-                        st.map[a] = f32::NAN;
-                    }
+                if !st.valid || !st.restricted {
+                    // Outside the region A_E = 0 whatever this layer held there before; fresh
+                    // maps hold that already.
+                    everything |= !fresh;
                 }
                 if let Some((c, r)) = self.roi.disc {
                     ev.restrict(c, r);
                 }
-                fill_areas(&**ev, space, &self.roi.areas, &mut st.map);
+                let mut region = match std::mem::take(&mut st.values) {
+                    Values::Region(v) => v,
+                    _ => Vec::new(),
+                };
+                values_at(&**ev, space, &self.roi.areas, &mut region);
+                st.values = Values::Region(region);
                 stats.evaluated += self.roi.areas.len();
                 region_written = true;
                 st.over = self.roi.disc;
+            } else if let (true, Some(s)) = (self.has_roi, support) {
+                // A constraint beside a region of interest, kept over its support only: a first
+                // tick writes its disc, not a map of millions.
+                let mut areas = Vec::new();
+                space.areas_within(s.centre, s.radius, &mut areas);
+                let mut values = Vec::new();
+                values_at(&**ev, space, &areas, &mut values);
+                stats.evaluated += areas.len();
+                let mut pos = match std::mem::take(&mut st.values) {
+                    Values::Support { outside, areas: old, pos, .. } => {
+                        if !(st.valid && outside == s.outside) {
+                            everything = true;
+                        }
+                        // The areas that leave the support.
+                        dirty.extend_from_slice(&old);
+                        pos
+                    }
+                    // Fresh maps hold what it is outside, unless that crops.
+                    _ => {
+                        everything |= !(fresh && layer.crop_below.is_none_or(|c| s.outside >= c));
+                        Positions::default()
+                    }
+                };
+                pos.index(space, &areas);
+                dirty.extend_from_slice(&areas);
+                st.values = Values::Support { outside: s.outside, areas, values, pos };
+                st.over = None;
             } else {
-                match (st.valid && !st.restricted && st.map.len() == n, st.support, support) {
+                let (mut map, kept) = match std::mem::take(&mut st.values) {
+                    Values::Dense(m) if m.len() == n => (m, true),
+                    _ => (AreaMap::filled(n, 0.0), false),
+                };
+                match (kept && st.valid && !st.restricted, st.support, support) {
                     (true, Some(old), Some(new)) if old.outside == new.outside => {
                         let mut areas = Vec::new();
                         space.areas_within(old.centre, old.radius, &mut areas);
                         for &a in &areas {
-                            st.map[a] = new.outside;
+                            map[a] = new.outside;
                         }
                         dirty.extend_from_slice(&areas);
                         space.areas_within(new.centre, new.radius, &mut areas);
-                        fill_areas(&**ev, space, &areas, &mut st.map);
+                        fill_areas(&**ev, space, &areas, &mut map);
                         stats.evaluated += areas.len();
                         dirty.extend_from_slice(&areas);
                     }
                     _ => {
-                        if st.map.len() != n {
-                            st.map = AreaMap::filled(n, 0.0);
-                        }
-                        crate::affordance::fill(&**ev, space, &mut st.map);
+                        crate::affordance::fill(&**ev, space, &mut map);
                         stats.evaluated += n;
                         everything = true;
                     }
                 }
+                st.values = Values::Dense(map);
                 st.over = None;
             }
             st.inputs = inputs;
@@ -337,8 +424,10 @@ impl Maps {
         }
         if roi_moved || region_written {
             dirty.extend_from_slice(&self.roi.areas);
-            dirty.extend(old_roi.areas.iter().filter(|&&a| !self.in_roi[a]));
-            if had_roi != self.has_roi {
+            dirty.extend(old_roi.areas.iter().filter(|&&a| self.roi_pos.get(a).is_none()));
+            // A region that appears or goes changes A_E everywhere, except on fresh maps, where
+            // A_E = 0 outside it already.
+            if had_roi != self.has_roi && !(fresh && self.has_roi) {
                 everything = true;
             }
         }
@@ -347,29 +436,39 @@ impl Maps {
             dirty.clear();
         } else {
             // Each area once (the old and the new discs overlap).
-            if self.seen.len() != n || self.generation == u32::MAX {
-                self.seen = vec![0; n];
-                self.generation = 0;
+            let words = n.div_ceil(64);
+            if self.seen.len() != words {
+                self.seen = vec![0; words];
             }
-            self.generation += 1;
-            let (seen, current) = (&mut self.seen, self.generation);
-            dirty.retain(|&a| std::mem::replace(&mut seen[a], current) != current);
+            let seen = &mut self.seen;
+            dirty.retain(|&a| {
+                let (w, bit) = (a / 64, 1u64 << (a % 64));
+                let first = seen[w] & bit == 0;
+                seen[w] |= bit;
+                first
+            });
+            // All clear again for the next update.
+            for &a in &dirty {
+                seen[a / 64] = 0;
+            }
         }
         let lambda = config.lambda as f32;
-        let (layers, in_roi, has_roi) = (&self.layers, &self.in_roi, self.has_roi);
+        let (layers, roi_pos, has_roi) = (&self.layers, &self.roi_pos, self.has_roi);
+        // A_E^i at `a`.
+        let value = |l: &LayerState, a: AreaId| l.values.at(a, roi_pos);
         // (A_E, m, blocked) of one area, from the layers' maps.
         let recompose = |buf: &mut Vec<f32>, a: AreaId| {
-            let composed = if has_roi && !in_roi[a] {
+            let composed = if has_roi && roi_pos.get(a).is_none() {
                 0.0
             } else {
                 buf.clear();
-                buf.extend(layers.iter().map(|l| l.map[a]));
+                buf.extend(layers.iter().map(|l| value(l, a)));
                 config.phi.combine(buf, config.unknown)
             };
             let mut blocked = is_lethal(cost[a]);
             for (layer, l) in config.layers.iter().zip(layers) {
                 if let Some(c) = layer.crop_below {
-                    blocked |= l.map[a] < c;
+                    blocked |= value(l, a) < c;
                 }
             }
             (composed, gain_at(cost[a], composed, lambda), blocked)
@@ -416,7 +515,7 @@ impl Maps {
         }
         stats.recomposed = if everything { n } else { dirty.len() };
         self.dirty = dirty;
-        self.all = everything;
+        self.all = everything || fresh;
         self.stats = stats;
         Ok(stats)
     }

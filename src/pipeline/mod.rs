@@ -13,11 +13,13 @@
 //! task the tick is for (the primary one: β is chosen for it). A set of tasks becomes one
 //! configuration through [`crate::tasks`].
 //!
-//! The maps are kept in [`Maps`] (`maps.rs`), which recomputes only what a new state can
-//! change and only where A_E can be positive; [`Stam`] starts them afresh at every call, the
-//! live loop ([`crate::live`]) keeps them from tick to tick.
+//! The maps are kept in [`Maps`] (`maps.rs`; `positions.rs` finds an area in a list), which
+//! recomputes only what a new state can change and only where A_E can be positive; [`Stam`]
+//! starts them afresh at every call, the live loop ([`crate::live`]) keeps them from tick to
+//! tick.
 
 mod maps;
+mod positions;
 
 pub use maps::{Maps, UpdateStats};
 
@@ -212,7 +214,7 @@ impl Stam {
 
     /// The maps A_E^i of the last [`Stam::decide`] or [`Stam::tick`], by layer name (NaN
     /// where a layer was not evaluated: see [`Maps`]).
-    pub fn layer_maps(&self) -> impl Iterator<Item = (&str, &AreaMap)> {
+    pub fn layer_maps(&self) -> impl Iterator<Item = (&str, std::borrow::Cow<'_, AreaMap>)> {
         self.config
             .layers
             .iter()
@@ -256,7 +258,7 @@ impl Stam {
                 let ctx = crate::affordance::Context { space, state, task: layer.task_or(task) };
                 crate::affordance::evaluate(&*layer.affordance, &ctx)?
             } else {
-                m.clone()
+                m.into_owned()
             };
             layers.push((name.to_string(), full));
         }

@@ -29,7 +29,7 @@
 //! area are its neighbours. A start on an untraversable cell (a robot inside a wall's cell) is
 //! handled: its moves out are kept apart.
 
-use super::{Path, PlanError, PlanRequest, RadixHeap, check, heuristic, path_length, step_cost};
+use super::{AreaTable, Path, PlanError, PlanRequest, RadixHeap, check, heuristic, path_length, step_cost};
 use crate::space::{AreaId, Space, Step};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -60,6 +60,12 @@ const FRESH: Node = Node {
     stamp: 0,
 };
 
+impl Default for Node {
+    fn default() -> Self {
+        FRESH
+    }
+}
+
 /// A queue entry: the key (k1, k2) = (min(g, rhs) + h, min(g, rhs)) as ordered bit patterns of
 /// non-negative doubles, and the area.
 type Entry = Reverse<(u64, u64, u32)>;
@@ -75,7 +81,7 @@ fn past(k1: f64, goal: f64) -> bool {
 /// An LPA* search kept between queries from one start. See the module documentation.
 #[derive(Debug, Clone, Default)]
 pub struct Lifelong {
-    nodes: Vec<Node>,
+    nodes: AreaTable<Node>,
     heap: BinaryHeap<Entry>,
     /// The start of the kept search, its gain weight, and whether it used a gain map.
     root: Option<(AreaId, u64, bool)>,
@@ -176,14 +182,7 @@ impl Lifelong {
         h: &impl Fn(AreaId) -> f64,
     ) -> Vec<AreaId> {
         let n = space.len();
-        if self.nodes.len() == n {
-            for &a in &self.used {
-                self.nodes[a as usize] = Node { stamp: self.nodes[a as usize].stamp, ..FRESH };
-            }
-        } else {
-            self.nodes.clear();
-            self.nodes.resize(n, FRESH);
-        }
+        self.nodes.reset(n);
         self.used.clear();
         self.heap.clear();
         self.closed.clear();
@@ -381,7 +380,7 @@ impl Lifelong {
         // earlier search never match.
         self.query = self.query.wrapping_add(1);
         if self.query == 0 {
-            self.nodes.iter_mut().for_each(|n| n.stamp = 0);
+            self.nodes.values_mut().for_each(|n| n.stamp = 0);
             self.query = 1;
         }
         let q = self.query;
@@ -589,7 +588,8 @@ mod tests {
                     break;
                 }
             }
-            for (a, (node, want)) in lpa.nodes.iter().zip(&fixed).enumerate() {
+            for (a, want) in fixed.iter().enumerate() {
+                let node = lpa.nodes[a];
                 if node.g.is_finite() && node.g == node.rhs {
                     prop_assert_eq!(node.g.to_bits(), want.to_bits(), "area {}", a);
                 }

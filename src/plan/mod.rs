@@ -24,6 +24,9 @@
 use crate::space::{AreaId, Space, Step};
 
 mod lifelong;
+mod table;
+
+use table::AreaTable;
 
 pub use lifelong::Lifelong;
 
@@ -199,10 +202,46 @@ struct Node {
     stamp: u32,
 }
 
+/// The nodes of every area, 16 bytes each, packed in one `u128` (g's bits, the parent, the
+/// stamp) so that the table can be allocated zeroed: all zeros read as stamp 0, "not reached
+/// by any generation". A new table from fresh memory then costs only the pages of the areas a
+/// search touches (the kernel maps zero pages lazily), not a write of the whole map (27 MB on
+/// 1.7 M cells). Pages of 1024 areas allocated on first write were tried instead: 13 % slower
+/// on the MovingAI searches, where one array is not.
+#[derive(Debug, Clone, Default)]
+struct Nodes(Vec<u128>);
+
+impl Nodes {
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+    /// `n` areas, none reached.
+    fn reset(&mut self, n: usize) {
+        self.0 = vec![0; n];
+    }
+    #[inline]
+    fn get(&self, a: AreaId) -> Node {
+        unpack(self.0[a])
+    }
+    #[inline]
+    fn try_get(&self, a: AreaId) -> Option<Node> {
+        self.0.get(a).map(|&v| unpack(v))
+    }
+    #[inline]
+    fn set(&mut self, a: AreaId, node: Node) {
+        self.0[a] = node.g.to_bits() as u128 | (node.parent as u128) << 64 | (node.stamp as u128) << 96;
+    }
+}
+
+#[inline]
+fn unpack(v: u128) -> Node {
+    Node { g: f64::from_bits(v as u64), parent: (v >> 64) as u32, stamp: (v >> 96) as u32 }
+}
+
 /// A* (and Dijkstra) with reusable scratch space.
 #[derive(Debug, Default, Clone)]
 pub struct AStar {
-    nodes: Vec<Node>,
+    nodes: Nodes,
     generation: u32,
     heap: RadixHeap,
     steps: Vec<Step>,
@@ -219,12 +258,8 @@ impl AStar {
         if n >= NONE as usize {
             return Err(PlanError::TooLarge(n));
         }
-        if self.nodes.len() != n {
-            self.nodes = vec![Node { g: f64::INFINITY, parent: NONE, stamp: 0 }; n];
-            self.generation = 0;
-        }
-        if self.generation >= u32::MAX / 2 - 1 {
-            self.nodes.iter_mut().for_each(|v| v.stamp = 0);
+        if self.nodes.len() != n || self.generation >= u32::MAX / 2 - 1 {
+            self.nodes.reset(n);
             self.generation = 0;
         }
         self.generation += 1;
@@ -261,7 +296,7 @@ impl AStar {
         let (goal, open) = (req.goal, self.open_gen());
         let step_cost = |length: f64, edge: f32, to: AreaId| step_cost(req, length, edge, to);
         let heuristic = heuristic(space, req);
-        self.nodes[req.start] = Node { g: 0.0, parent: NONE, stamp: open };
+        self.nodes.set(req.start, Node { g: 0.0, parent: NONE, stamp: open });
         self.heap.push(heuristic(req.start), req.start as u32);
         let mut steps = std::mem::take(&mut self.steps);
         let mut ahead = std::mem::take(&mut self.ahead);
@@ -269,11 +304,12 @@ impl AStar {
         let mut found = false;
         while let Some(area) = self.heap.pop() {
             let a = area as usize;
-            let node = &mut self.nodes[a];
+            let mut node = self.nodes.get(a);
             if node.stamp != open {
                 continue; // closed already: a stale entry
             }
             node.stamp = open + 1;
+            self.nodes.set(a, node);
             let g = node.g;
             expanded += 1;
             if a == goal {
@@ -324,13 +360,13 @@ impl AStar {
         }
         let mut areas = vec![goal];
         let mut a = goal;
-        while self.nodes[a].parent != NONE {
-            a = self.nodes[a].parent as usize;
+        while self.nodes.get(a).parent != NONE {
+            a = self.nodes.get(a).parent as usize;
             areas.push(a);
         }
         areas.reverse();
         let length = path_length(space, &areas, &mut self.steps);
-        Ok(Some(Path { areas, length, cost: self.nodes[goal].g, expanded }))
+        Ok(Some(Path { areas, length, cost: self.nodes.get(goal).g, expanded }))
     }
 
     /// Dijkstra from `start` over unblocked areas: the metric path length to every area
@@ -361,7 +397,7 @@ impl AStar {
         let n = space.len();
         check(&PlanRequest { blocked, ..PlanRequest::shortest(start, start) }, n)?;
         self.reset(n)?;
-        self.nodes[start] = Node { g: 0.0, parent: NONE, stamp: self.open_gen() };
+        self.nodes.set(start, Node { g: 0.0, parent: NONE, stamp: self.open_gen() });
         self.heap.push(0.0, start as u32);
         Ok(())
     }
@@ -385,7 +421,7 @@ impl AStar {
             if a >= n {
                 return Err(PlanError::BadArea { what: "source", area: a, len: n });
             }
-            self.nodes[a] = Node { g: 0.0, parent: NONE, stamp: open };
+            self.nodes.set(a, Node { g: 0.0, parent: NONE, stamp: open });
             self.heap.push(h(a), a as u32);
         }
         Ok(())
@@ -393,7 +429,7 @@ impl AStar {
 
     /// The source (or start) at the end of `a`'s chain of parents in the current search.
     pub fn root(&self, mut a: AreaId) -> AreaId {
-        while let Some(node) = self.nodes.get(a)
+        while let Some(node) = self.nodes.try_get(a)
             && node.parent != NONE
         {
             a = node.parent as usize;
@@ -404,7 +440,7 @@ impl AStar {
     /// The areas from `a` back to its root, `a` first.
     pub fn chain(&self, mut a: AreaId) -> Vec<AreaId> {
         let mut out = vec![a];
-        while let Some(node) = self.nodes.get(a)
+        while let Some(node) = self.nodes.try_get(a)
             && node.parent != NONE
         {
             a = node.parent as usize;
@@ -429,11 +465,12 @@ impl AStar {
         let mut found = None;
         while let Some(area) = self.heap.pop() {
             let a = area as usize;
-            let node = &mut self.nodes[a];
+            let mut node = self.nodes.get(a);
             if node.stamp != open {
                 continue;
             }
             node.stamp = open + 1;
+            self.nodes.set(a, node);
             let g = node.g;
             space.neighbours(a, &mut steps);
             for s in &steps {
@@ -451,12 +488,12 @@ impl AStar {
 
     /// Whether the current search has reached `a` (settled it, or offered it a path).
     pub fn reached(&self, a: AreaId) -> bool {
-        self.nodes.get(a).is_some_and(|n| n.stamp == self.open_gen() || n.stamp == self.open_gen() + 1)
+        self.nodes.try_get(a).is_some_and(|n| n.stamp == self.open_gen() || n.stamp == self.open_gen() + 1)
     }
 
     /// The path length to `a` when the current search has settled it.
     pub fn settled(&self, a: AreaId) -> Option<f64> {
-        let node = self.nodes.get(a)?;
+        let node = self.nodes.try_get(a)?;
         (node.stamp == self.open_gen() + 1).then_some(node.g)
     }
 }
@@ -464,12 +501,12 @@ impl AStar {
 /// Offers `to` the cost `g` through `from`: records it and returns true when `to` is neither
 /// blocked nor closed and `g` beats what it has this query.
 #[inline]
-fn relax(nodes: &mut [Node], open: u32, blocked: Option<&[bool]>, from: AreaId, to: AreaId, g: f64) -> bool {
-    let nd = &mut nodes[to];
+fn relax(nodes: &mut Nodes, open: u32, blocked: Option<&[bool]>, from: AreaId, to: AreaId, g: f64) -> bool {
+    let nd = nodes.get(to);
     if blocked.is_some_and(|bl| bl[to]) || nd.stamp == open + 1 || (nd.stamp == open && g >= nd.g) {
         return false;
     }
-    *nd = Node { g, parent: from as u32, stamp: open };
+    nodes.set(to, Node { g, parent: from as u32, stamp: open });
     true
 }
 

@@ -631,7 +631,7 @@ fn publish_tick(
             let name = layer.name.strip_prefix(&format!("{}/", lt.id())).unwrap_or(&layer.name);
             if let Some(m) = live.maps().layer(i) {
                 let topic = format!("{}/affordance/{}", task_topic(lt), topic_part(name));
-                report(grids.publish(node, &topic, &qos_latched(), msg::occupancy_grid(grid, m, t, frame)));
+                report(grids.publish(node, &topic, &qos_latched(), msg::occupancy_grid(grid, &m, t, frame)));
             }
         }
     }

@@ -24,6 +24,7 @@
 
 use super::{AreaId, GridSpace};
 use crate::geom::Point2;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 /// The cells visible from one point within a radius: a bit per cell of the square window
 /// around the disc. Reuse one across ticks: [`GridSpace::field_of_view`] clears only the
@@ -115,6 +116,20 @@ impl GridSpace {
     /// [`Space::line_of_sight`](crate::space::Space::line_of_sight). Nothing is visible from off the map or from an
     /// untraversable cell.
     pub fn field_of_view(&self, origin: Point2, radius: f64, fov: &mut FieldOfView) {
+        self.field_of_view_towards(origin, radius, None, fov);
+    }
+
+    /// [`GridSpace::field_of_view`] for a caller that asks only about the cells whose centres
+    /// lie in the disc `towards` = (centre, radius): those get the same answer, others may be
+    /// left unmarked. Seen from outside the disc, only the wedge of directions that holds it
+    /// is swept, a fraction of the whole circle.
+    pub fn field_of_view_towards(
+        &self,
+        origin: Point2,
+        radius: f64,
+        towards: Option<(Point2, f64)>,
+        fov: &mut FieldOfView,
+    ) {
         let res = self.resolution();
         let r = if radius.is_finite() { (radius / res).max(0.0) + 1.0 } else { 0.0 };
         fov.grid_width = self.width();
@@ -143,13 +158,31 @@ impl GridSpace {
             return;
         }
         fov.mark(i0, j0);
-        for cone in [
-            Cone { swap: false, forward: true, diagonal: true },
-            Cone { swap: false, forward: false, diagonal: true },
-            Cone { swap: true, forward: true, diagonal: false },
-            Cone { swap: true, forward: false, diagonal: false },
+        // The disc in cells from the origin: its distance and bearing, and its angular radius.
+        let disc = towards.and_then(|(c, rho)| {
+            let (dx, dy) = ((c.x - self.origin().x) / res - ox, (c.y - self.origin().y) / res - oy);
+            let (d, rho) = (dx.hypot(dy), rho / res + 1.0);
+            (d.is_finite() && rho.is_finite() && d > rho).then(|| (dy.atan2(dx), (rho / d).asin()))
+        });
+        for (cone, axis, sign) in [
+            (Cone { swap: false, forward: true, diagonal: true }, 0.0, 1.0),
+            (Cone { swap: false, forward: false, diagonal: true }, PI, -1.0),
+            (Cone { swap: true, forward: true, diagonal: false }, FRAC_PI_2, -1.0),
+            (Cone { swap: true, forward: false, diagonal: false }, -FRAC_PI_2, 1.0),
         ] {
-            self.sweep(cone, ox, oy, r, fov);
+            // A hair wider than the cone, so that centres exactly on its diagonals are tested.
+            let mut slopes = (-1.0 - 1e-6, 1.0 + 1e-6);
+            if let Some((bearing, half)) = disc {
+                // The disc's directions relative to the cone's axis, within the cone.
+                let mid = (bearing - axis + PI).rem_euclid(2.0 * PI) - PI;
+                let (lo, hi) = ((mid - half).max(-FRAC_PI_4), (mid + half).min(FRAC_PI_4));
+                if lo > hi + 1e-6 {
+                    continue;
+                }
+                let (a, b) = if sign > 0.0 { (lo.tan(), hi.tan()) } else { (-hi.tan(), -lo.tan()) };
+                slopes = ((a - 1e-6).max(slopes.0), (b + 1e-6).min(slopes.1));
+            }
+            self.sweep(cone, ox, oy, r, slopes, fov);
         }
     }
 
@@ -201,7 +234,7 @@ impl GridSpace {
 
     /// Shadowcasting over one cone, in local coordinates: u along the major axis (away from
     /// the origin), v along the minor one.
-    fn sweep(&self, cone: Cone, ox: f64, oy: f64, r: f64, fov: &mut FieldOfView) {
+    fn sweep(&self, cone: Cone, ox: f64, oy: f64, r: f64, slopes: (f64, f64), fov: &mut FieldOfView) {
         let (om, on) = if cone.swap { (oy, ox) } else { (ox, oy) };
         let (len_m, len_n) =
             if cone.swap { (self.height(), self.width()) } else { (self.width(), self.height()) };
@@ -210,8 +243,7 @@ impl GridSpace {
         let mut intervals = std::mem::take(&mut fov.intervals);
         let mut next = std::mem::take(&mut fov.next);
         intervals.clear();
-        // A hair wider than the cone, so that centres exactly on its diagonals are tested.
-        intervals.push((-1.0 - 1e-6, 1.0 + 1e-6));
+        intervals.push(slopes);
         let r2 = r * r;
         for c in 0isize.. {
             let m = if cone.forward { m0 + c } else { m0 - c };
@@ -296,6 +328,35 @@ mod tests {
             .map(|_| if rng.random_bool(walls) { Occupancy::Occupied } else { Occupancy::Free })
             .collect();
         GridSpace::new(w, h, 0.1, Point2::new(-1.0, 2.0), cells, UnknownPolicy::Lethal).unwrap()
+    }
+
+    /// Towards a disc, the wedge sweep answers as the whole sweep on every cell whose centre
+    /// lies in the disc, from random origins (inside and outside it) on random maps.
+    #[test]
+    fn towards_a_disc_agrees_with_the_whole_sweep_inside_it() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let (mut whole, mut wedge) = (FieldOfView::new(), FieldOfView::new());
+        let mut compared = 0;
+        for _ in 0..200 {
+            let g = random_grid(&mut rng, 40, 30, 0.15);
+            let o = Point2::new(rng.random_range(-1.0..3.0), rng.random_range(2.0..5.0));
+            let c = Point2::new(rng.random_range(-1.0..3.0), rng.random_range(2.0..5.0));
+            let rho = rng.random_range(0.05..1.2);
+            let radius = rng.random_range(0.5..4.0);
+            g.field_of_view(o, radius, &mut whole);
+            g.field_of_view_towards(o, radius, Some((c, rho)), &mut wedge);
+            for a in 0..g.len() {
+                if g.centre(a).dist(c) <= rho {
+                    assert_eq!(
+                        whole.visible(a),
+                        wedge.visible(a),
+                        "cell {a} from {o:?} towards {c:?} r {rho}"
+                    );
+                    compared += 1;
+                }
+            }
+        }
+        assert!(compared > 10_000, "{compared}");
     }
 
     /// Every cell within the radius, from random origins on random maps: the sweep gives the
