@@ -38,7 +38,10 @@ const PALETTE: [RGBColor; 6] = [
 
 /// Draws the charts side by side into the PNG `path`, 700 × 500 pixels each. The x axis shows
 /// integer ticks; the lines of a chart are shifted apart a little so their bars do not hide
-/// each other. Non-finite points are left out.
+/// each other; a bar is drawn only for a standard deviation above 0, and a marker per point
+/// only for lines of at most 40 points (a time series is a line). The y axis starts a little
+/// below 0, so that points at 0 stay above the axis, and the legend goes in the corner that
+/// holds the fewest points. Non-finite points are left out.
 pub fn draw_charts(path: &Path, charts: &[Chart]) -> Result<(), RenderError> {
     let n = charts.len().max(1);
     png(path, (700 * n as u32, 500), |root| {
@@ -62,12 +65,13 @@ fn draw_chart<DB: DrawingBackend>(
         return Err(format!("chart '{}' has no finite points", c.title));
     }
     let y_hi = if y_hi > 0.0 { 1.1 * y_hi } else { 1.0 };
+    let (x_min, x_max, y_min) = (x_lo - 0.5, x_hi + 0.5, -0.03 * y_hi);
     let mut chart = ChartBuilder::on(area)
         .caption(&c.title, ("sans-serif", 20))
         .margin(15)
         .x_label_area_size(40)
         .y_label_area_size(60)
-        .build_cartesian_2d((x_lo - 0.5)..(x_hi + 0.5), 0.0..y_hi)
+        .build_cartesian_2d(x_min..x_max, y_min..y_hi)
         .map_err(|e| err(&e))?;
     let ticks = (x_hi - x_lo).round() as usize + 1;
     chart
@@ -91,27 +95,71 @@ fn draw_chart<DB: DrawingBackend>(
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
         chart
             .draw_series(
-                p.iter().map(|&(x, m, sd)| {
+                p.iter().filter(|p| p.2 > 0.0).map(|&(x, m, sd)| {
                     ErrorBar::new_vertical(x, (m - sd).max(0.0), m, m + sd, col.filled(), 8)
                 }),
             )
             .map_err(|e| err(&e))?;
-        chart
-            .draw_series(p.iter().map(|&(x, m, _)| Circle::new((x, m), 4, col.filled())))
-            .map_err(|e| err(&e))?;
+        if p.len() <= 40 {
+            chart
+                .draw_series(p.iter().map(|&(x, m, _)| Circle::new((x, m), 4, col.filled())))
+                .map_err(|e| err(&e))?;
+        }
     }
+    let corner =
+        legend_corner(&pts().copied().collect::<Vec<_>>(), c.series.len(), (x_min, x_max), (y_min, y_hi));
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
+        .position(corner)
         .draw()
         .map_err(|e| err(&e))?;
     Ok(())
 }
 
+/// The legend's corner: the one whose box (40 % of the width, 8 % of the height per line)
+/// holds the fewest of the points and their bars' ends, upper right first on a tie.
+fn legend_corner(
+    points: &[(f64, f64, f64)],
+    lines: usize,
+    (x_min, x_max): (f64, f64),
+    (y_min, y_max): (f64, f64),
+) -> SeriesLabelPosition {
+    let (w, h) = (x_max - x_min, y_max - y_min);
+    let (bw, bh) = (0.4 * w, (0.08 * lines as f64 + 0.04) * h);
+    let corners = [
+        (SeriesLabelPosition::UpperRight, x_max - bw, y_max - bh),
+        (SeriesLabelPosition::UpperLeft, x_min, y_max - bh),
+        (SeriesLabelPosition::LowerRight, x_max - bw, y_min),
+        (SeriesLabelPosition::LowerLeft, x_min, y_min),
+    ];
+    let covered = |x0: f64, y0: f64| {
+        points
+            .iter()
+            .flat_map(|p| [(p.0, p.1), (p.0, p.1 + p.2), (p.0, (p.1 - p.2).max(0.0))])
+            .filter(|&(x, y)| (x0..=x0 + bw).contains(&x) && (y0..=y0 + bh).contains(&y))
+            .count()
+    };
+    corners
+        .into_iter()
+        .min_by_key(|(_, x0, y0)| covered(*x0, *y0))
+        .map_or(SeriesLabelPosition::UpperRight, |c| c.0)
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn the_legend_goes_where_the_points_are_not() {
+        use plotters::prelude::SeriesLabelPosition as P;
+        let at = |pts: &[(f64, f64, f64)]| super::legend_corner(pts, 2, (0.0, 4.0), (0.0, 1.0));
+        // Points high on the right (the n = 3 points of Fig. 4b): not the upper right.
+        assert!(matches!(at(&[(3.5, 0.95, 0.0), (3.6, 0.9, 0.02)]), P::UpperLeft));
+        // Points everywhere up: a lower corner.
+        assert!(matches!(at(&[(0.2, 0.95, 0.0), (3.7, 0.95, 0.0)]), P::LowerRight));
+        assert!(matches!(at(&[]), P::UpperRight));
+    }
+
     use super::*;
 
     #[test]

@@ -1,10 +1,12 @@
 //! Maps: one value per area drawn over a grid, rooms or a graph, with an overlay.
 //!
 //! A map is coloured with viridis (0 dark blue, 1 yellow) over its representation: grid cells
-//! (averaged into blocks of at most 400 × 400 for big maps; obstacles dark grey), room polygons,
-//! or graph places (discs) with their edges. On top: the path (white, edged in black), the people (red, with a
-//! heading tick), the robot (blue) and the goal (green, facing its heading); a colour bar on
-//! the right; axes in metres.
+//! (averaged into blocks of at most 400 × 400 for big maps; obstacles dark grey, unknown space
+//! light grey; a grid is cropped to its known cells), room polygons, or graph places (discs)
+//! with their edges. On top: the path (white, edged in black), the people (red, with a heading
+//! tick), the robot (blue) and the goal (green cross, facing its heading), each labelled on a
+//! white halo; on the right a colour bar saying what its values mean, and a key to the marks;
+//! axes in metres.
 
 use super::{RenderError, png};
 use crate::geom::{Point2, Pose2};
@@ -111,8 +113,46 @@ fn colour(v: f32) -> RGBColor {
     if v.is_nan() { RGBColor(200, 200, 200) } else { ViridisRGB::get_color(v.clamp(0.0, 1.0)) }
 }
 
+/// The cells of a grid worth drawing: the box (lowest column and row, highest column and row)
+/// of its known cells and a margin, or the whole grid when that box is most of it.
+fn grid_view(g: &crate::space::GridSpace) -> (usize, usize, usize, usize) {
+    let (w, h) = (g.width(), g.height());
+    let (mut lo, mut hi) = ((usize::MAX, usize::MAX), (0, 0));
+    for (a, c) in g.cells().iter().enumerate() {
+        if *c != crate::space::Occupancy::Unknown {
+            let (i, j) = (a % w, a / w);
+            lo = (lo.0.min(i), lo.1.min(j));
+            hi = (hi.0.max(i), hi.1.max(j));
+        }
+    }
+    if lo.0 > hi.0 {
+        return (0, 0, w - 1, h - 1);
+    }
+    let pad = ((hi.0 - lo.0).max(hi.1 - lo.1) / 20).max(2);
+    let view = (
+        lo.0.saturating_sub(pad),
+        lo.1.saturating_sub(pad),
+        (hi.0 + pad).min(w - 1),
+        (hi.1 + pad).min(h - 1),
+    );
+    let shown = (view.2 - view.0 + 1) * (view.3 - view.1 + 1);
+    if shown * 10 > w * h * 8 { (0, 0, w - 1, h - 1) } else { view }
+}
+
 /// The world-space bounds of a picture of `built`.
 fn picture_bounds(built: &Built) -> (Point2, Point2) {
+    if let Built::Grid(g) = built {
+        let (i0, j0, i1, j1) = grid_view(g);
+        let corners = [(i0, j0), (i1 + 1, j0), (i1 + 1, j1 + 1), (i0, j1 + 1)]
+            .map(|(i, j)| g.at_cells(i as f64, j as f64));
+        let lo = corners
+            .iter()
+            .fold(Point2::new(f64::INFINITY, f64::INFINITY), |m, p| Point2::new(m.x.min(p.x), m.y.min(p.y)));
+        let hi = corners.iter().fold(Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY), |m, p| {
+            Point2::new(m.x.max(p.x), m.y.max(p.y))
+        });
+        return (lo, hi);
+    }
     let (mut lo, mut hi) = built.space().bounds();
     if let Built::Topo(_) | Built::Rooms(_) = built {
         // Centres only: leave room for the discs and polygons.
@@ -132,6 +172,100 @@ fn picture_bounds(built: &Built) -> (Point2, Point2) {
 }
 
 const PLOT_W: u32 = 800;
+/// Obstacles, and space the map does not know (as in `rooms.png`).
+const WALL: RGBColor = RGBColor(60, 60, 60);
+const UNKNOWN: RGBColor = RGBColor(190, 190, 190);
+
+/// The kinds of mark a key lists.
+#[derive(Clone, Copy, PartialEq)]
+enum Mark {
+    Disc(RGBColor),
+    Cross(RGBColor),
+    Line(RGBColor),
+}
+
+/// The marks `overlay` draws, each with its name, in drawing order.
+fn key_entries(overlay: &Overlay) -> Vec<(Mark, String)> {
+    let mut out = Vec::new();
+    let entities = overlay.state.map(|s| s.entities()).unwrap_or_default();
+    for (kind, mark, name) in [
+        (EntityKind::Person, Mark::Disc(RGBColor(220, 30, 30)), "person"),
+        (EntityKind::Robot, Mark::Disc(RGBColor(30, 30, 220)), "other robot"),
+        (EntityKind::Object, Mark::Disc(RGBColor(120, 80, 40)), "object"),
+    ] {
+        if entities.iter().any(|e| e.kind == kind) {
+            out.push((mark, name.to_string()));
+        }
+    }
+    if overlay.robot.is_some() {
+        out.push((Mark::Disc(RGBColor(20, 90, 255)), "robot".into()));
+    }
+    if overlay.goal.is_some() {
+        out.push((Mark::Cross(RGBColor(0, 200, 70)), "goal β".into()));
+    }
+    if overlay.path.len() >= 2 {
+        out.push((Mark::Line(WHITE), "path".into()));
+    }
+    // A team: each robot in its colour, then its β and path in the same colour.
+    for (k, m) in overlay.team.iter().enumerate() {
+        out.push((Mark::Disc(team_colour(k)), m.id.to_string()));
+    }
+    if !overlay.team.is_empty() {
+        let grey = RGBColor(90, 90, 90);
+        out.push((Mark::Cross(grey), "its β".into()));
+        out.push((Mark::Line(grey), "its path".into()));
+    }
+    out
+}
+
+/// Draws the key to the marks, one per line.
+fn draw_key<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    entries: &[(Mark, String)],
+) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| e.to_string();
+    for (k, (mark, name)) in entries.iter().enumerate() {
+        let y = 12 + 22 * k as i32;
+        match *mark {
+            Mark::Disc(c) => area.draw(&Circle::new((10, y), 6, c.filled())).map_err(|e| err(&e))?,
+            Mark::Cross(c) => area.draw(&Cross::new((10, y), 6, c.stroke_width(3))).map_err(|e| err(&e))?,
+            Mark::Line(c) => {
+                area.draw(&PathElement::new(vec![(2, y), (18, y)], BLACK.stroke_width(5)))
+                    .map_err(|e| err(&e))?;
+                area.draw(&PathElement::new(vec![(2, y), (18, y)], c.stroke_width(3)))
+                    .map_err(|e| err(&e))?;
+            }
+        }
+        area.draw(&Text::new(name.clone(), (22, y - 7), ("sans-serif", 13))).map_err(|e| err(&e))?;
+    }
+    Ok(())
+}
+
+/// Draws `label` at `at` (data coordinates) moved by `offset` pixels, in black on a white halo,
+/// so that it reads on every colour of the map.
+fn halo_label<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    label: &str,
+    at: (f64, f64),
+    offset: (i32, i32),
+    size: u32,
+) -> Result<(), String> {
+    let halo = ("sans-serif", size).into_font().color(&WHITE);
+    let text = ("sans-serif", size).into_font().color(&BLACK);
+    let rings = [(-2, 0), (2, 0), (0, -2), (0, 2), (-1, -1), (1, 1), (-1, 1), (1, -1)];
+    let mut parts: Vec<_> = rings
+        .iter()
+        .map(|&(dx, dy)| {
+            EmptyElement::at(at) + Text::new(label.to_string(), (offset.0 + dx, offset.1 + dy), halo.clone())
+        })
+        .collect();
+    parts.push(EmptyElement::at(at) + Text::new(label.to_string(), offset, text));
+    chart.draw_series(parts).map_err(|e| e.to_string())?;
+    Ok(())
+}
 
 pub(super) fn panel_height(built: &Built) -> u32 {
     let (lo, hi) = picture_bounds(built);
@@ -163,21 +297,33 @@ pub(super) fn draw_into<DB: DrawingBackend>(
     chart.configure_mesh().disable_mesh().x_desc("x (m)").y_desc("y (m)").draw().map_err(|e| err(&e))?;
     match built {
         Built::Grid(g) => {
-            let k = (g.width().max(g.height()) as f64 / 400.0).ceil().max(1.0) as usize;
+            let (vi0, vj0, vi1, vj1) = grid_view(g);
+            let k = ((vi1 - vi0 + 1).max(vj1 - vj0 + 1) as f64 / 400.0).ceil().max(1.0) as usize;
             let mut cells = Vec::new();
             let mut turned = Vec::new();
-            for bj in (0..g.height()).step_by(k) {
-                for bi in (0..g.width()).step_by(k) {
-                    let (mut sum, mut n, mut wall) = (0.0f32, 0usize, false);
-                    for j in bj..(bj + k).min(g.height()) {
-                        for i in bi..(bi + k).min(g.width()) {
+            for bj in (vj0..=vj1).step_by(k) {
+                for bi in (vi0..=vi1).step_by(k) {
+                    let (mut sum, mut n, mut wall, mut unknown) = (0.0f32, 0usize, false, 0usize);
+                    for j in bj..(bj + k).min(vj1 + 1) {
+                        for i in bi..(bi + k).min(vi1 + 1) {
                             let a = g.id(i, j);
-                            wall |= !g.passable(a) || cost.is_some_and(|c| is_lethal(c[a]) && c[a] >= 1.0);
+                            let lethal = cost.is_some_and(|c| is_lethal(c[a]) && c[a] >= 1.0);
+                            if !g.passable(a) && g.cells()[a] == crate::space::Occupancy::Unknown {
+                                unknown += 1;
+                            } else {
+                                wall |= !g.passable(a) || lethal;
+                            }
                             sum += values[a];
                             n += 1;
                         }
                     }
-                    let c = if wall { RGBColor(60, 60, 60) } else { colour(sum / n as f32) };
+                    let c = if wall {
+                        WALL
+                    } else if unknown == n {
+                        UNKNOWN
+                    } else {
+                        colour(sum / n as f32)
+                    };
                     let (i0, j0) = (bi as f64, bj as f64);
                     let (i1, j1) = (i0 + k as f64, j0 + k as f64);
                     if g.yaw() == 0.0 {
@@ -226,13 +372,7 @@ pub(super) fn draw_into<DB: DrawingBackend>(
             }
             for (a, room) in r.rooms().iter().enumerate() {
                 let c = space.centre(a);
-                chart
-                    .draw_series(std::iter::once(Text::new(
-                        room.name.clone(),
-                        (c.x, c.y),
-                        ("sans-serif", 14).into_font().color(&WHITE),
-                    )))
-                    .map_err(|e| err(&e))?;
+                halo_label(&mut chart, &room.name, (c.x, c.y), (0, 0), 14)?;
             }
             for d in r.doors() {
                 chart
@@ -250,8 +390,22 @@ pub(super) fn draw_into<DB: DrawingBackend>(
                 PathElement::new(vec![(p.x, p.y), (q.x, q.y)], RGBColor(170, 170, 170).stroke_width(1))
             });
             chart.draw_series(edges).map_err(|e| err(&e))?;
+            // Discs a little under half the closest spacing of two places, so that none
+            // overlaps another (at least 3 pixels, at most 12).
             let px_per_m = plot_w as f64 / wm;
-            let r = ((px_per_m * 0.3) as i32).clamp(3, 12);
+            let mut closest = f64::INFINITY;
+            if t.len() <= 4000 {
+                for a in 0..t.len() {
+                    for b in a + 1..t.len() {
+                        closest = closest.min(t.centre(a).dist(t.centre(b)));
+                    }
+                }
+            } else {
+                closest =
+                    t.links().map(|(a, b, _, _)| t.centre(a).dist(t.centre(b))).fold(f64::INFINITY, f64::min);
+            }
+            let spacing = if closest.is_finite() && closest > 0.0 { closest } else { 1.0 };
+            let r = ((0.45 * spacing * px_per_m) as i32).clamp(3, 12);
             chart
                 .draw_series((0..t.len()).map(|a| {
                     let c = t.centre(a);
@@ -312,15 +466,22 @@ pub(super) fn draw_into<DB: DrawingBackend>(
         chart
             .draw_series(std::iter::once(PathElement::new(arrow(p, tick), col.stroke_width(3))))
             .map_err(|e| err(&e))?;
-        chart
-            .draw_series(std::iter::once(Text::new(
-                label,
-                (p.x + 0.3 * tick, p.y + dy * tick),
-                ("sans-serif", 14),
-            )))
-            .map_err(|e| err(&e))?;
+        halo_label(&mut chart, &label, (p.x, p.y), (size + 4, if dy < 0.0 { 6 } else { -18 }), 14)?;
     }
     // The colour bar, labelled 0 to 1.
+    // The key to the marks under the bar, when the panel is tall enough for both.
+    let present = key_entries(overlay);
+    let key_h = 22 * present.len() as u32 + 20;
+    let (right, key) = if right.dim_in_pixel().1 >= 300 + key_h && !present.is_empty() {
+        let h = right.dim_in_pixel().1;
+        let (bar, key) = right.split_vertically(h - key_h);
+        (bar, Some(key))
+    } else {
+        (right, None)
+    };
+    if let Some(key) = key {
+        draw_key(&key, &present)?;
+    }
     let mut bar = ChartBuilder::on(&right)
         .margin_top(40)
         .margin_bottom(45)
@@ -342,4 +503,58 @@ pub(super) fn draw_into<DB: DrawingBackend>(
     bar.draw_series(std::iter::once(Text::new(p.legend.to_string(), (2.2, 0.02), style)))
         .map_err(|e| err(&e))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::space::{GridSpace, Occupancy, UnknownPolicy};
+    use crate::state::{Entity, Task, TaskKind};
+
+    /// A 100 × 80 grid, unknown but for a known block of columns 40..60 and rows 30..45.
+    fn island() -> GridSpace {
+        let cells = (0..100 * 80)
+            .map(|a| {
+                let (i, j) = (a % 100, a / 100);
+                if (40..60).contains(&i) && (30..45).contains(&j) {
+                    Occupancy::Free
+                } else {
+                    Occupancy::Unknown
+                }
+            })
+            .collect();
+        GridSpace::new(100, 80, 0.05, Point2::default(), cells, UnknownPolicy::Lethal).unwrap()
+    }
+
+    #[test]
+    fn a_grid_is_cropped_to_its_known_cells_and_a_known_grid_is_not() {
+        let (i0, j0, i1, j1) = grid_view(&island());
+        // The block and a margin of 2 cells (a twentieth of 20 is 1, at least 2).
+        assert_eq!((i0, j0, i1, j1), (38, 28, 61, 46));
+        let known =
+            GridSpace::new(30, 20, 0.1, Point2::default(), vec![Occupancy::Free; 600], UnknownPolicy::Lethal)
+                .unwrap();
+        assert_eq!(grid_view(&known), (0, 0, 29, 19));
+        let (lo, hi) = picture_bounds(&Built::Grid(std::sync::Arc::new(island())));
+        assert!((lo.x - 1.9).abs() < 1e-9 && (hi.y - 2.35).abs() < 1e-9, "{lo:?} {hi:?}");
+    }
+
+    #[test]
+    fn the_key_lists_what_the_overlay_draws() {
+        let people = vec![Entity::new("alice", EntityKind::Person, Pose2::default())];
+        let state = WorldState::new(0.0, people, vec![Task::new(TaskKind::Follow, "alice")]).unwrap();
+        let overlay = Overlay {
+            state: Some(&state),
+            robot: Some(Pose2::default()),
+            goal: None,
+            path: &[1, 2],
+            team: &[],
+        };
+        let names: Vec<String> = key_entries(&overlay).into_iter().map(|(_, n)| n).collect();
+        assert_eq!(names, ["person", "robot", "path"]);
+        let team = [TeamMark { id: "r1", robot: Pose2::default(), goal: None, path: &[] }];
+        let overlay = Overlay { team: &team, ..Overlay::default() };
+        let names: Vec<String> = key_entries(&overlay).into_iter().map(|(_, n)| n).collect();
+        assert_eq!(names, ["r1", "its β", "its path"]);
+    }
 }
