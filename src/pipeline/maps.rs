@@ -182,6 +182,27 @@ impl Maps {
             }
         })
     }
+    /// Hands over A_E, m and the blocked areas, leaving the maps to start afresh at the next
+    /// update (the layers stay until then).
+    pub(crate) fn take_outputs(&mut self) -> (AreaMap, AreaMap, Vec<bool>) {
+        self.restore();
+        (
+            std::mem::take(&mut self.composed),
+            std::mem::take(&mut self.gain),
+            std::mem::take(&mut self.blocked),
+        )
+    }
+
+    /// A_E^i of layer `i` over every area when the maps hold it so (evaluated everywhere, or
+    /// over a support with the constant outside it), `None` for a layer kept over the region
+    /// of interest only.
+    pub(crate) fn complete_layer(&self, i: usize) -> Option<Cow<'_, AreaMap>> {
+        match &self.layers.get(i)?.values {
+            Values::Region(_) => None,
+            _ => self.layer(i),
+        }
+    }
+
     /// The areas whose A_E, gain or crop the last update may have changed, each once; `None`
     /// when any may have: it recomputed every area, or started from fresh maps (which hold
     /// nothing of the last ones).
@@ -287,7 +308,7 @@ impl Maps {
         if cost.len() != n {
             return Err(Error::Parameter(format!("cost map has {} values for {n} areas", cost.len())));
         }
-        let first = self.n != n || self.layers.len() != config.layers.len();
+        let first = self.n != n || self.layers.len() != config.layers.len() || self.composed.len() != n;
         // Fresh maps hold what no layer has touched (A_E = 0, m = λ(1 − cost), blocked where
         // lethal): only what the layers write needs composing, not every area.
         let fresh = first || full;

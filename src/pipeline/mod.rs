@@ -201,15 +201,9 @@ impl Stam {
         let affordance_time = t0.elapsed();
         let t1 = Instant::now();
         let goal = choose(&mut self.selector, &self.config, &self.maps, space, state, task, robot);
-        let m = &self.maps;
-        Ok(Decision {
-            composed: m.composed().clone(),
-            gain: m.gain().clone(),
-            blocked: m.blocked().to_vec(),
-            goal,
-            affordance_time,
-            select_time: t1.elapsed(),
-        })
+        // The next call starts afresh anyway: hand the maps over instead of copying them.
+        let (composed, gain, blocked) = self.maps.take_outputs();
+        Ok(Decision { composed, gain, blocked, goal, affordance_time, select_time: t1.elapsed() })
     }
 
     /// The maps A_E^i of the last [`Stam::decide`] or [`Stam::tick`], by layer name (NaN
@@ -253,14 +247,15 @@ impl Stam {
         };
         // Every A_E^i in full: the maps kept only what φ needed.
         let mut layers = Vec::with_capacity(self.config.layers.len());
-        for (layer, (name, m)) in self.config.layers.iter().zip(self.layer_maps()) {
-            let full = if m.iter().any(|v| v.is_nan()) {
-                let ctx = crate::affordance::Context { space, state, task: layer.task_or(task) };
-                crate::affordance::evaluate(&*layer.affordance, &ctx)?
-            } else {
-                m.into_owned()
+        for (i, layer) in self.config.layers.iter().enumerate() {
+            let full = match self.maps.complete_layer(i) {
+                Some(m) => m.into_owned(),
+                None => {
+                    let ctx = crate::affordance::Context { space, state, task: layer.task_or(task) };
+                    crate::affordance::evaluate(&*layer.affordance, &ctx)?
+                }
             };
-            layers.push((name.to_string(), full));
+            layers.push((layer.name.clone(), full));
         }
         Ok(Outcome {
             layers,
