@@ -109,6 +109,20 @@ pub fn draw_panel_rows(path: &Path, panels: &[Panel], columns: usize) -> Result<
     })
 }
 
+/// Whether `values` are a peaked density (half of the areas scoring above 0.001 score below
+/// 0.1): such a map is coloured by √v, else it reads as almost uniformly dark.
+fn peaked(values: &[f32]) -> bool {
+    let step = (values.len() / 200_000).max(1);
+    let mut positive: Vec<f32> =
+        values.iter().step_by(step).copied().filter(|v| v.is_finite() && *v > 1e-3).collect();
+    if positive.len() < 20 {
+        return false;
+    }
+    let mid = positive.len() / 2;
+    let (_, median, _) = positive.select_nth_unstable_by(mid, f32::total_cmp);
+    *median < 0.1
+}
+
 fn colour(v: f32) -> RGBColor {
     if v.is_nan() { RGBColor(200, 200, 200) } else { ViridisRGB::get_color(v.clamp(0.0, 1.0)) }
 }
@@ -286,6 +300,8 @@ pub(super) fn draw_into<DB: DrawingBackend>(
     let (lo, hi) = picture_bounds(built);
     let (wm, hm) = ((hi.x - lo.x).max(1e-6), (hi.y - lo.y).max(1e-6));
     let plot_w = PLOT_W;
+    let sqrt = peaked(values);
+    let shade = |v: f32| colour(if sqrt { v.max(0.0).sqrt() } else { v });
     let (left, right) = root.split_horizontally(plot_w + 100);
     let mut chart = ChartBuilder::on(&left)
         .caption(title, ("sans-serif", 20))
@@ -322,7 +338,7 @@ pub(super) fn draw_into<DB: DrawingBackend>(
                     } else if unknown == n {
                         UNKNOWN
                     } else {
-                        colour(sum / n as f32)
+                        shade(sum / n as f32)
                     };
                     let (i0, j0) = (bi as f64, bj as f64);
                     let (i1, j1) = (i0 + k as f64, j0 + k as f64);
@@ -354,7 +370,7 @@ pub(super) fn draw_into<DB: DrawingBackend>(
                 let room = &r.rooms()[a];
                 let pts: Vec<(f64, f64)> = room.polygon.iter().map(|p| (p.x, p.y)).collect();
                 chart
-                    .draw_series(std::iter::once(Polygon::new(pts.clone(), colour(values[a]).filled())))
+                    .draw_series(std::iter::once(Polygon::new(pts.clone(), shade(values[a]).filled())))
                     .map_err(|e| err(&e))?;
                 for hole in &room.holes {
                     let h: Vec<(f64, f64)> = hole.iter().map(|p| (p.x, p.y)).collect();
@@ -409,7 +425,7 @@ pub(super) fn draw_into<DB: DrawingBackend>(
             chart
                 .draw_series((0..t.len()).map(|a| {
                     let c = t.centre(a);
-                    Circle::new((c.x, c.y), r, colour(values[a]).filled())
+                    Circle::new((c.x, c.y), r, shade(values[a]).filled())
                 }))
                 .map_err(|e| err(&e))?;
         }
@@ -490,18 +506,20 @@ pub(super) fn draw_into<DB: DrawingBackend>(
         .map_err(|e| err(&e))?;
     bar.draw_series((0..100).map(|i| {
         let v = i as f64 / 100.0;
-        Rectangle::new([(0.0, v), (1.0, v + 0.01)], colour(v as f32).filled())
+        Rectangle::new([(0.0, v), (0.8, v + 0.01)], colour(v as f32).filled())
     }))
     .map_err(|e| err(&e))?;
+    // The bar runs in colour units; on a √ scale its labels give the values themselves.
     bar.draw_series((0..=5).map(|k| {
         let v = k as f64 / 5.0;
-        Text::new(format!("{v:.1}"), (1.2, v + 0.01), ("sans-serif", 14))
+        let label = if sqrt { format!("{:.2}", v * v) } else { format!("{v:.1}") };
+        Text::new(label, (0.95, v + 0.01), ("sans-serif", 14))
     }))
     .map_err(|e| err(&e))?;
     // What the colours measure, along the bar, reading upwards.
     let style = ("sans-serif", 15).into_font().transform(FontTransform::Rotate270).color(&BLACK);
-    bar.draw_series(std::iter::once(Text::new(p.legend.to_string(), (2.2, 0.02), style)))
-        .map_err(|e| err(&e))?;
+    let legend = if sqrt { format!("{} (√ scale)", p.legend) } else { p.legend.to_string() };
+    bar.draw_series(std::iter::once(Text::new(legend, (2.55, 0.02), style))).map_err(|e| err(&e))?;
     Ok(())
 }
 
@@ -537,6 +555,29 @@ mod tests {
         assert_eq!(grid_view(&known), (0, 0, 29, 19));
         let (lo, hi) = picture_bounds(&Built::Grid(std::sync::Arc::new(island())));
         assert!((lo.x - 1.9).abs() < 1e-9 && (hi.y - 2.35).abs() < 1e-9, "{lo:?} {hi:?}");
+    }
+
+    #[test]
+    fn a_peaked_density_is_coloured_by_its_square_root_and_a_band_is_not() {
+        // A Gaussian bump over a 100 × 100 grid, normalised to its peak.
+        let bump: Vec<f32> = (0..10_000)
+            .map(|a| {
+                let (x, y) = ((a % 100) as f32 - 50.0, (a / 100) as f32 - 50.0);
+                (-(x * x + y * y) / (2.0 * 12.0f32.powi(2))).exp()
+            })
+            .collect();
+        assert!(peaked(&bump));
+        // A band: a plateau of ones with soft edges, zeros elsewhere (NaN where not evaluated).
+        let band: Vec<f32> = (0..10_000)
+            .map(|a| match a % 100 {
+                0..=9 => f32::NAN,
+                40..=60 => 1.0,
+                38 | 39 | 61 | 62 => 0.5,
+                _ => 0.0,
+            })
+            .collect();
+        assert!(!peaked(&band));
+        assert!(!peaked(&[0.0; 100]));
     }
 
     #[test]
