@@ -15,8 +15,9 @@
 //! which every instant keeps E[A_E] at or above the selection's threshold (0 when it leaves
 //! before τ_1, h when it never leaves). Candidates are the areas admissible *now* (A_E ≥ the
 //! threshold, not cropped), so β is inside the band at t. A fresh β is chosen only among the
-//! candidates that last longest, T(a) = max_b T(b), by the selection's own criterion on the
-//! present maps; β is kept while it is admissible now, and the switch margin δ compares
+//! candidates that last what is asked, T(a) ≥ T* ([`Horizon::asked`]: the longest T, or, with
+//! [`Horizon::outrun`] set and no candidate lasting the whole horizon, at most that), by the
+//! selection's own criterion on the present maps; β is kept while it is admissible now, and the switch margin δ compares
 //! present gains, as without a horizon. So the loop re-goals the navigation stack about once
 //! per crossing of the band by the longest-lasting area instead of once per crossing by
 //! whichever area the criterion liked; with a person standing, every candidate lasts h and
@@ -36,12 +37,20 @@ pub struct Horizon {
     pub seconds: f64,
     /// K: predicted instants in (t, t + h], in 1..=20.
     pub steps: usize,
+    /// When the people outrun every candidate (none stays admissible over the whole horizon),
+    /// the time a fresh β must stay admissible, seconds, in [0, 30] (or as long as the longest
+    /// lasting candidate, when that is shorter); `None`, the default: as long as the longest.
+    /// Asking for the longest then picks the edge of the band nearest the person, where a
+    /// robot little faster than her arrives and waits while she walks on; asking for less lets
+    /// the criterion choose among the candidates that last that long. Neither is better
+    /// everywhere (docs/benchmarks.md, "Goals that anticipate people").
+    pub outrun: Option<f64>,
 }
 
 impl Default for Horizon {
-    /// Off (h = 0), with K = 5 for when it is turned on.
+    /// Off (h = 0), with K = 5, β asked to last as long as the longest lasting candidate.
     fn default() -> Self {
-        Self { seconds: 0.0, steps: 5 }
+        Self { seconds: 0.0, steps: 5, outrun: None }
     }
 }
 
@@ -54,12 +63,26 @@ impl Horizon {
     pub fn is_on(&self) -> bool {
         self.seconds > 0.0
     }
-    /// Checks h ∈ [0, 30] s and K ∈ 1..=20.
+    /// Checks h ∈ [0, 30] s, K ∈ 1..=20 and the outrun time in [0, 30] s.
     pub fn validate(&self) -> Result<(), crate::ParamError> {
         let check =
             |what, ok, expected, value| crate::ParamError::check("horizon", what, ok, expected, value);
         check("seconds", (0.0..=30.0).contains(&self.seconds), "in [0, 30]", self.seconds)?;
-        check("steps", (1..=20).contains(&self.steps), "in 1..=20", self.steps as f64)
+        check("steps", (1..=20).contains(&self.steps), "in 1..=20", self.steps as f64)?;
+        match self.outrun {
+            Some(o) => check("outrun", (0.0..=30.0).contains(&o), "in [0, 30]", o),
+            None => Ok(()),
+        }
+    }
+
+    /// How long a fresh β must stay admissible when the longest lasting candidate lasts
+    /// `longest` seconds: that long when it lasts the whole horizon, else at most
+    /// [`Horizon::outrun`].
+    pub fn asked(&self, longest: f64) -> f64 {
+        match self.outrun {
+            Some(o) if longest < self.seconds - 1e-9 => longest.min(o),
+            _ => longest,
+        }
     }
 }
 
@@ -293,6 +316,11 @@ mod tests {
         assert!((v.x).abs() < 1e-12 && (v.y - 0.5).abs() < 1e-12, "{v:?}");
         assert!(Horizon { seconds: 31.0, ..Horizon::default() }.validate().is_err());
         assert!(Horizon { steps: 0, ..Horizon::ahead(1.0) }.validate().is_err());
+        assert!(Horizon { outrun: Some(f64::NAN), ..Horizon::ahead(1.0) }.validate().is_err());
+        // β asked to last the whole horizon when a candidate does, else the outrun time.
+        let h = Horizon { outrun: Some(1.0), ..Horizon::ahead(2.5) };
+        assert_eq!((h.asked(2.5), h.asked(2.0), h.asked(0.5)), (2.5, 1.0, 0.5));
+        assert_eq!(Horizon::ahead(2.5).asked(2.0), 2.0);
     }
 
     #[test]
@@ -315,7 +343,7 @@ mod tests {
         // the first leaves the band (2 m) after τ = 0.5 s; the second, too near now, is in it
         // from 0.25 s to 1 s; the third leaves at once.
         let at = |x: f64| g.locate(Point2::new(x + 0.01, 2.5 + 0.01)).unwrap();
-        let h = Horizon { seconds: 2.0, steps: 8 };
+        let h = Horizon { seconds: 2.0, steps: 8, ..Horizon::default() };
         let model = ConstantVelocity { spread: 0.0, smoothing: 0.0 };
         let cells = [at(3.5), at(4.0), at(3.0)];
         let ahead = anticipate(&config, &g, &state, &task, &h, &model, &cells).unwrap();

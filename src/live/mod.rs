@@ -459,8 +459,9 @@ impl<'a> Live<'a> {
     }
 
     /// β chosen over the horizon ([`Horizon`]): the fresh choice only among the areas
-    /// admissible now that stay admissible longest over [t, t + h], by the selection's
-    /// criterion on the present maps; β kept while admissible now, δ on the present gain.
+    /// admissible now that stay admissible as long as asked over [t, t + h]
+    /// ([`Horizon::asked`]), by the selection's criterion on the present maps; β kept while
+    /// admissible now, δ on the present gain.
     fn choose_ahead(
         &mut self,
         state: &WorldState,
@@ -485,9 +486,10 @@ impl<'a> Live<'a> {
         )?;
         let lasting = ahead.lasting(threshold);
         let longest = lasting.iter().copied().fold(0.0, f64::max);
+        let want = self.params.horizon.asked(longest);
         // Those that leave the band sooner are not admissible for a fresh choice.
         let sooner: Vec<AreaId> =
-            candidates.iter().zip(&lasting).filter(|&(_, &t)| t < longest).map(|(&a, _)| a).collect();
+            candidates.iter().zip(&lasting).filter(|&(_, &t)| t < want).map(|(&a, _)| a).collect();
         let zeros = vec![0.0f32; sooner.len()];
         let gains: Vec<f32> = sooner.iter().map(|&a| self.maps.gain()[a]).collect();
         let prev = self.goal.filter(|g| self.admissible_now(g.area));

@@ -40,6 +40,11 @@ pub struct PlayArgs {
     /// for β at t only.
     #[arg(long, default_value_t = stam::live::PLAY_HORIZON)]
     pub(crate) horizon: f64,
+    /// With a horizon, when the people outrun every candidate (none stays admissible for the
+    /// whole horizon), a fresh β need only stay admissible this long, seconds, in [0, 30]
+    /// (default: as long as the longest lasting one; docs/concepts.md)
+    #[arg(long)]
+    pub(crate) outrun: Option<f64>,
     /// Write an animated GIF of A_E over time and a PNG timeline of tick times and goal
     /// switches here.
     #[arg(long)]
@@ -93,8 +98,8 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
     let drive = Drive { speed: a.speed, ..Drive::default() };
     drive.validate().map_err(bad)?;
     let mode = if a.robot == "fixed" { RobotMode::Fixed } else { RobotMode::Drive(drive) };
-    let horizon = stam::live::Horizon { seconds: a.horizon, ..Default::default() };
-    horizon.validate().map_err(|e| bad(format!("--horizon: {e}")))?;
+    let horizon = stam::live::Horizon { seconds: a.horizon, outrun: a.outrun, ..Default::default() };
+    horizon.validate().map_err(|e| bad(format!("--horizon/--outrun: {e}")))?;
     let params = LiveParams { switch_margin: a.margin, full: a.full, horizon, ..LiveParams::default() };
     params.validate().map_err(bad)?;
     if w.team.len() > 1 {
