@@ -144,6 +144,7 @@ class Live:
         full: bool = False,
         space: Union[int, str, None] = None,
         start: Optional[float] = None,
+        outrun: Optional[float] = None,
     ) -> None: ...
     def tick(
         self,

@@ -54,6 +54,11 @@ def test_live_equals_stam_play_tick_for_tick(name):
     live = stam.Live(world, rate=5.0, horizon=0.0)
     for want in lines:
         assert without_times(live.tick()) == without_times(want), f"t = {want['t']}"
+    # With an outrun time, as `stam play --outrun 1`.
+    lines = play_ticks(str(path), "--to", str(start + 4.0), "--rate", "5", "--outrun", "1")
+    live = stam.Live(world, rate=5.0, outrun=1.0)
+    for want in lines:
+        assert without_times(live.tick()) == without_times(want), f"t = {want['t']}"
 
 
 def test_run_result_arrays_and_goal():
