@@ -80,12 +80,11 @@ impl Live {
     /// "drive" (the robot drives along its path at `speed` m/s) or "fixed"; `margin` is δ, the
     /// gain by which a new goal must beat the current one; `horizon` is h, the seconds ahead a
     /// fresh β must stay admissible for while people walk (0: β for the present only; the
-    /// default is `stam play`'s); `outrun`, when set, the seconds a fresh β need only stay
-    /// admissible for when people outrun every candidate (`stam play --outrun`); `full`
-    /// recomputes every map at every tick. The first tick is at `start` (default: the world's
-    /// time).
+    /// default is `stam play`'s: a driving robot's β is where it would stay longest while β
+    /// stays admissible, as in `stam play`); `full` recomputes every map at every tick. The
+    /// first tick is at `start` (default: the world's time).
     #[new]
-    #[pyo3(signature = (world, rate = 10.0, robot = "drive", speed = 0.5, margin = 0.05, horizon = stam::live::PLAY_HORIZON, full = false, space = None, start = None, outrun = None))]
+    #[pyo3(signature = (world, rate = 10.0, robot = "drive", speed = 0.5, margin = 0.05, horizon = stam::live::PLAY_HORIZON, full = false, space = None, start = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         world: &World,
@@ -97,7 +96,6 @@ impl Live {
         full: bool,
         space: Option<&Bound<'_, PyAny>>,
         start: Option<f64>,
-        outrun: Option<f64>,
     ) -> PyResult<Self> {
         crate::world::one_robot(&world.world)?;
         if !(1e-3..=1e3).contains(&rate) {
@@ -116,7 +114,8 @@ impl Live {
                 )));
             }
         };
-        let horizon = stam::live::Horizon { seconds: horizon, outrun, ..Default::default() };
+        let robot_speed = matches!(mode, RobotMode::Drive(_)).then_some(speed);
+        let horizon = stam::live::Horizon { seconds: horizon, robot_speed, ..Default::default() };
         let params = LiveParams { switch_margin: margin, full, horizon, ..LiveParams::default() };
         params.validate().map_err(stam_err)?;
         let index = space_index(&world.world, space)?;

@@ -144,7 +144,6 @@ class Live:
         full: bool = False,
         space: Union[int, str, None] = None,
         start: Optional[float] = None,
-        outrun: Optional[float] = None,
     ) -> None: ...
     def tick(
         self,

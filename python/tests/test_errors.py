@@ -105,7 +105,7 @@ def test_worlds_and_live_refuse_bad_arguments():
     with pytest.raises(stam.StamError, match="not passable"):
         world.with_grid(stam.Grid(np.full((80, 120), 100, dtype=np.int8), resolution=0.1))
     for kw in [dict(rate=0.0), dict(rate=1e9), dict(robot="fly"), dict(speed=-1.0), dict(margin=2.0),
-               dict(horizon=-1.0), dict(horizon=100.0), dict(outrun=-1.0), dict(outrun=float("nan"))]:
+               dict(horizon=-1.0), dict(horizon=100.0)]:
         with pytest.raises(ValueError):
             stam.Live(world, **kw)
     live = stam.Live(world)

@@ -54,9 +54,9 @@ def test_live_equals_stam_play_tick_for_tick(name):
     live = stam.Live(world, rate=5.0, horizon=0.0)
     for want in lines:
         assert without_times(live.tick()) == without_times(want), f"t = {want['t']}"
-    # With an outrun time, as `stam play --outrun 1`.
-    lines = play_ticks(str(path), "--to", str(start + 4.0), "--rate", "5", "--outrun", "1")
-    live = stam.Live(world, rate=5.0, outrun=1.0)
+    # A fixed robot: β the longest lasting, as `stam play --robot fixed`.
+    lines = play_ticks(str(path), "--to", str(start + 4.0), "--rate", "5", "--robot", "fixed")
+    live = stam.Live(world, rate=5.0, robot="fixed")
     for want in lines:
         assert without_times(live.tick()) == without_times(want), f"t = {want['t']}"
 

@@ -15,9 +15,9 @@
 //! which every instant keeps E[A_E] at or above the selection's threshold (0 when it leaves
 //! before τ_1, h when it never leaves). Candidates are the areas admissible *now* (A_E ≥ the
 //! threshold, not cropped), so β is inside the band at t. A fresh β is chosen only among the
-//! candidates that last what is asked, T(a) ≥ T* ([`Horizon::asked`]: the longest T, or, with
-//! [`Horizon::outrun`] set and no candidate lasting the whole horizon, at most that), by the
-//! selection's own criterion on the present maps; β is kept while it is admissible now, and the switch margin δ compares
+//! candidates that last longest, or, with the robot's speed v known ([`Horizon::robot_speed`]),
+//! among those where the robot would stay longest while β lasts, T(a) − d(a)/v
+//! ([`Horizon::eligible`]), by the selection's own criterion on the present maps; β is kept while it is admissible now, and the switch margin δ compares
 //! present gains, as without a horizon. So the loop re-goals the navigation stack about once
 //! per crossing of the band by the longest-lasting area instead of once per crossing by
 //! whichever area the criterion liked; with a person standing, every candidate lasts h and
@@ -37,20 +37,22 @@ pub struct Horizon {
     pub seconds: f64,
     /// K: predicted instants in (t, t + h], in 1..=20.
     pub steps: usize,
-    /// When the people outrun every candidate (none stays admissible over the whole horizon),
-    /// the time a fresh β must stay admissible, seconds, in [0, 30] (or as long as the longest
-    /// lasting candidate, when that is shorter); `None`, the default: as long as the longest.
-    /// Asking for the longest then picks the edge of the band nearest the person, where a
-    /// robot little faster than her arrives and waits while she walks on; asking for less lets
-    /// the criterion choose among the candidates that last that long. Neither is better
-    /// everywhere (docs/benchmarks.md, "Goals that anticipate people").
-    pub outrun: Option<f64>,
+    /// v, the robot's speed, m/s, in (0, 10], when known: a fresh β is then one of the
+    /// candidates where the robot would stay longest while β is still admissible,
+    /// T(a) − d(a)/v with d the straight-line distance from the robot (within `slack`), not
+    /// the longest lasting, which with a person as fast as the band is wide is the band's edge
+    /// nearest her, where the robot arrives and then waits while she walks on. `None`: the
+    /// longest lasting.
+    pub robot_speed: Option<f64>,
+    /// How far below the best T(a) − d(a)/v a fresh β may be, seconds, in [0, 30]; 0.05 by
+    /// default (docs/benchmarks.md, "Goals that anticipate people").
+    pub slack: f64,
 }
 
 impl Default for Horizon {
-    /// Off (h = 0), with K = 5, β asked to last as long as the longest lasting candidate.
+    /// Off (h = 0), with K = 5, no robot speed, a slack of 0.05 s.
     fn default() -> Self {
-        Self { seconds: 0.0, steps: 5, outrun: None }
+        Self { seconds: 0.0, steps: 5, robot_speed: None, slack: 0.05 }
     }
 }
 
@@ -63,26 +65,34 @@ impl Horizon {
     pub fn is_on(&self) -> bool {
         self.seconds > 0.0
     }
-    /// Checks h ∈ [0, 30] s, K ∈ 1..=20 and the outrun time in [0, 30] s.
+    /// Checks h ∈ [0, 30] s, K ∈ 1..=20, v ∈ (0, 10] m/s and the slack in [0, 30] s.
     pub fn validate(&self) -> Result<(), crate::ParamError> {
         let check =
             |what, ok, expected, value| crate::ParamError::check("horizon", what, ok, expected, value);
         check("seconds", (0.0..=30.0).contains(&self.seconds), "in [0, 30]", self.seconds)?;
         check("steps", (1..=20).contains(&self.steps), "in 1..=20", self.steps as f64)?;
-        match self.outrun {
-            Some(o) => check("outrun", (0.0..=30.0).contains(&o), "in [0, 30]", o),
+        check("slack", (0.0..=30.0).contains(&self.slack), "in [0, 30]", self.slack)?;
+        match self.robot_speed {
+            Some(v) => check("robot_speed", v > 0.0 && v <= 10.0, "in (0, 10]", v),
             None => Ok(()),
         }
     }
 
-    /// How long a fresh β must stay admissible when the longest lasting candidate lasts
-    /// `longest` seconds: that long when it lasts the whole horizon, else at most
-    /// [`Horizon::outrun`].
-    pub fn asked(&self, longest: f64) -> f64 {
-        match self.outrun {
-            Some(o) if longest < self.seconds - 1e-9 => longest.min(o),
-            _ => longest,
+    /// Which candidates a fresh β may be, given how long each lasts (`lasting`, T(a)) and its
+    /// distance from the robot (`distance`, d(a), metres): those of the longest T, or, with
+    /// the robot's speed known, those within the slack of the longest T(a) − d(a)/v.
+    pub fn eligible(&self, lasting: &[f64], distance: &[f64]) -> Vec<bool> {
+        let best_of = |score: &[f64]| score.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if let Some(v) = self.robot_speed {
+            let score: Vec<f64> = lasting.iter().zip(distance).map(|(t, d)| t - d / v).collect();
+            let best = best_of(&score);
+            // A robot that reaches no candidate while it lasts falls back on the longest.
+            if best > 0.0 {
+                return score.iter().map(|&s| s >= best - self.slack).collect();
+            }
         }
+        let best = best_of(lasting);
+        lasting.iter().map(|&t| t >= best).collect()
     }
 }
 
@@ -316,11 +326,20 @@ mod tests {
         assert!((v.x).abs() < 1e-12 && (v.y - 0.5).abs() < 1e-12, "{v:?}");
         assert!(Horizon { seconds: 31.0, ..Horizon::default() }.validate().is_err());
         assert!(Horizon { steps: 0, ..Horizon::ahead(1.0) }.validate().is_err());
-        assert!(Horizon { outrun: Some(f64::NAN), ..Horizon::ahead(1.0) }.validate().is_err());
-        // β asked to last the whole horizon when a candidate does, else the outrun time.
-        let h = Horizon { outrun: Some(1.0), ..Horizon::ahead(2.5) };
-        assert_eq!((h.asked(2.5), h.asked(2.0), h.asked(0.5)), (2.5, 1.0, 0.5));
-        assert_eq!(Horizon::ahead(2.5).asked(2.0), 2.0);
+        assert!(Horizon { robot_speed: Some(0.0), ..Horizon::ahead(1.0) }.validate().is_err());
+        assert!(Horizon { slack: f64::NAN, ..Horizon::ahead(1.0) }.validate().is_err());
+        // Without a speed, the longest lasting; with one, the longest time at β: a candidate
+        // lasting 2 s 1.5 m away (0.5 s there at 1 m/s) loses to one lasting 1 s beside the
+        // robot (1 s there).
+        let (lasting, distance) = ([2.0, 1.0, 0.5], [1.5, 0.0, 0.0]);
+        assert_eq!(Horizon::ahead(2.5).eligible(&lasting, &distance), [true, false, false]);
+        let h = Horizon { robot_speed: Some(1.0), ..Horizon::ahead(2.5) };
+        assert_eq!(h.eligible(&lasting, &distance), [false, true, false]);
+        let h = Horizon { slack: 0.6, ..h };
+        assert_eq!(h.eligible(&lasting, &distance), [true, true, true]);
+        // Reaching none in time (0.1 m/s): the longest lasting.
+        let slow = Horizon { robot_speed: Some(0.1), ..h };
+        assert_eq!(slow.eligible(&[2.0, 1.0], &[1.5, 0.5]), [true, false]);
     }
 
     #[test]

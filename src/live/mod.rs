@@ -459,9 +459,9 @@ impl<'a> Live<'a> {
     }
 
     /// β chosen over the horizon ([`Horizon`]): the fresh choice only among the areas
-    /// admissible now that stay admissible as long as asked over [t, t + h]
-    /// ([`Horizon::asked`]), by the selection's criterion on the present maps; β kept while
-    /// admissible now, δ on the present gain.
+    /// admissible now that stay admissible longest over [t, t + h], or where the robot would
+    /// stay longest while they do ([`Horizon::eligible`]), by the selection's criterion on the
+    /// present maps; β kept while admissible now, δ on the present gain.
     fn choose_ahead(
         &mut self,
         state: &WorldState,
@@ -485,11 +485,12 @@ impl<'a> Live<'a> {
             &candidates,
         )?;
         let lasting = ahead.lasting(threshold);
-        let longest = lasting.iter().copied().fold(0.0, f64::max);
-        let want = self.params.horizon.asked(longest);
-        // Those that leave the band sooner are not admissible for a fresh choice.
+        let here = robot.position();
+        let distance: Vec<f64> = candidates.iter().map(|&a| self.space.centre(a).dist(here)).collect();
+        let eligible = self.params.horizon.eligible(&lasting, &distance);
+        // The others are not admissible for a fresh choice.
         let sooner: Vec<AreaId> =
-            candidates.iter().zip(&lasting).filter(|&(_, &t)| t < want).map(|(&a, _)| a).collect();
+            candidates.iter().zip(&eligible).filter(|&(_, &ok)| !ok).map(|(&a, _)| a).collect();
         let zeros = vec![0.0f32; sooner.len()];
         let gains: Vec<f32> = sooner.iter().map(|&a| self.maps.gain()[a]).collect();
         let prev = self.goal.filter(|g| self.admissible_now(g.area));

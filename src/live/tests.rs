@@ -245,7 +245,7 @@ fn tick_with_hands_over_the_goal_it_returns() {
 
 /// Following alice walking the length of the room and back: β chosen for 2.5 s ahead changes
 /// far less often than β chosen for the present, every β is admissible when it is β, and the
-/// robot (driving at 1 m/s) stays as near the band.
+/// robot (driving at 1 m/s) stays as near the band, nearer when the loop knows its speed.
 #[test]
 fn goals_chosen_ahead_switch_less_and_stay_admissible() {
     let g = room();
@@ -286,6 +286,12 @@ fn goals_chosen_ahead_switch_less_and_stay_admissible() {
     assert!(ahead.lowest_goal_likelihood >= Some(config.select.threshold));
     let (r_now, r_ahead) = (now.robot_band_error_m.unwrap(), ahead.robot_band_error_m.unwrap());
     assert!(r_ahead <= r_now + 0.1, "robot {r_ahead} against {r_now}");
+    // Knowing the robot's speed (as `stam play` does): as few switches, the robot no farther
+    // from the band than without a horizon.
+    let timed = run(Horizon { robot_speed: Some(1.0), ..Horizon::ahead(2.5) });
+    assert!((timed.goal_switches as f64) <= 0.5 * now.goal_switches as f64, "{timed:?}");
+    assert!(timed.robot_band_error_m.unwrap() <= r_now, "{timed:?} against {now:?}");
+    assert!(timed.lowest_goal_likelihood >= Some(config.select.threshold));
     // Off is the loop without a horizon: the same β, tick for tick, as before horizons existed
     // (the defaults of LiveParams).
     assert!(!LiveParams::default().horizon.is_on());

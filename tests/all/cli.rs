@@ -325,19 +325,3 @@ fn run_writes_a_ros2_bag_that_reads_back() {
     assert!(!refused.exists());
     std::fs::remove_dir_all(&dir).ok();
 }
-
-/// `--outrun` is checked (exit 2, naming the flag), and on office-day, where some candidate
-/// lasts the whole horizon at nearly every tick, an outrun time of 1 s chooses the same goals.
-#[test]
-fn play_outrun_is_checked_and_changes_nothing_where_nobody_outruns_the_band() {
-    for bad in ["31", "-1", "nan"] {
-        let out = stam(&["play", "worlds/office-day.ron", "--to", "11", "--outrun", bad]);
-        assert_eq!(out.status.code(), Some(2), "--outrun {bad}");
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains("outrun") && err.contains("[0, 30]"), "{err}");
-    }
-    let goals = |extra: &[&str]| -> Vec<serde_json::Value> {
-        play_lines(extra, "2").1.iter().map(|v| v["goal"].clone()).collect()
-    };
-    assert_eq!(goals(&[]), goals(&["--outrun", "1"]));
-}

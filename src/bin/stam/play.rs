@@ -36,15 +36,11 @@ pub struct PlayArgs {
     #[arg(long)]
     pub(crate) full: bool,
     /// h: choose β for [t, t + h] seconds, people predicted at constant velocity: a fresh β
-    /// is one that stays admissible longest while they walk (docs/concepts.md); in [0, 30], 0
-    /// for β at t only.
+    /// is one where the robot, driving at --speed, would stay longest while it stays
+    /// admissible (with `--robot fixed`: the one that stays admissible longest;
+    /// docs/concepts.md); in [0, 30], 0 for β at t only.
     #[arg(long, default_value_t = stam::live::PLAY_HORIZON)]
     pub(crate) horizon: f64,
-    /// With a horizon, when the people outrun every candidate (none stays admissible for the
-    /// whole horizon), a fresh β need only stay admissible this long, seconds, in [0, 30]
-    /// (default: as long as the longest lasting one; docs/concepts.md)
-    #[arg(long)]
-    pub(crate) outrun: Option<f64>,
     /// Write an animated GIF of A_E over time and a PNG timeline of tick times and goal
     /// switches here.
     #[arg(long)]
@@ -98,8 +94,9 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
     let drive = Drive { speed: a.speed, ..Drive::default() };
     drive.validate().map_err(bad)?;
     let mode = if a.robot == "fixed" { RobotMode::Fixed } else { RobotMode::Drive(drive) };
-    let horizon = stam::live::Horizon { seconds: a.horizon, outrun: a.outrun, ..Default::default() };
-    horizon.validate().map_err(|e| bad(format!("--horizon/--outrun: {e}")))?;
+    let robot_speed = matches!(mode, RobotMode::Drive(_)).then_some(a.speed);
+    let horizon = stam::live::Horizon { seconds: a.horizon, robot_speed, ..Default::default() };
+    horizon.validate().map_err(|e| bad(format!("--horizon: {e}")))?;
     let params = LiveParams { switch_margin: a.margin, full: a.full, horizon, ..LiveParams::default() };
     params.validate().map_err(bad)?;
     if w.team.len() > 1 {
