@@ -20,8 +20,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut band = None;
     // As `stam play`: the horizon knows the driving robot's speed.
     let ahead = Horizon { robot_speed: Some(drive.speed), ..Horizon::ahead(2.5) };
-    for (label, horizon) in [("β for t", Horizon::default()), ("β for [t, t + 2.5 s]", ahead)]
-    {
+    for (label, horizon) in [("β for t", Horizon::default()), ("β for [t, t + 2.5 s]", ahead)] {
         let params = LiveParams { horizon, ..LiveParams::default() };
         let mut live = Live::with_tasks(space, cost, w.task_layers.clone(), params)?;
         let mut robot = w.robot;
