@@ -213,3 +213,20 @@ fn the_node_follows_a_person_over_dds_and_skips_bad_input() {
     let lines = String::from_utf8_lossy(&out.stdout).lines().count();
     assert!(lines > 20, "{lines} ticks");
 }
+
+/// `--robot-speed` is checked before the node opens a participant: exit 2, naming it.
+#[test]
+fn a_bad_robot_speed_is_refused_before_joining_the_graph() {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    for bad in ["0", "-1", "11", "nan"] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
+            .args(["ros", "worlds/apartment.ron", "--duration", "1", "--robot-speed", bad])
+            .current_dir(&root)
+            .output()
+            .expect("stam ros runs");
+        assert_eq!(out.status.code(), Some(2), "--robot-speed {bad}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("robot_speed") && err.contains("(0, 10]"), "{err}");
+        assert!(!err.contains("joining domain"), "refused before joining: {err}");
+    }
+}

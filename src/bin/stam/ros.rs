@@ -57,6 +57,11 @@ pub struct RosArgs {
     /// nav2 is re-goaled less often; in [0, 30], 0 for β at t only.
     #[arg(long, default_value_t = stam::live::PLAY_HORIZON)]
     horizon: f64,
+    /// v, the robot's speed, m/s, in (0, 10]: with it a fresh β is one where the robot would
+    /// stay longest while β stays admissible (as `stam play` with its --speed); without it,
+    /// the one that stays admissible longest.
+    #[arg(long)]
+    robot_speed: Option<f64>,
     /// The node's name.
     #[arg(long, default_value = "stam")]
     name: String,
@@ -93,7 +98,11 @@ pub fn ros(a: RosArgs) -> Result<ExitCode> {
         layers: a.layers,
         live: LiveParams {
             switch_margin: a.margin,
-            horizon: stam::live::Horizon { seconds: a.horizon, ..Default::default() },
+            horizon: stam::live::Horizon {
+                seconds: a.horizon,
+                robot_speed: a.robot_speed,
+                ..Default::default()
+            },
             ..LiveParams::default()
         },
     };
