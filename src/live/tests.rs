@@ -289,6 +289,14 @@ fn goals_chosen_ahead_switch_less_and_stay_admissible() {
     // Knowing the robot's speed (as `stam play` does): as few switches, the robot no farther
     // from the band than without a horizon.
     let timed = run(Horizon { robot_speed: Some(1.0), ..Horizon::ahead(2.5) });
+    // The figures of docs/benchmarks.md (`cargo test --release --lib goals_chosen_ahead --
+    // --nocapture`).
+    for (rule, f) in [("no horizon", &now), ("longest lasting", &ahead), ("time at β", &timed)] {
+        eprintln!(
+            "{rule}: {} switches, robot {:?} m outside the band",
+            f.goal_switches, f.robot_band_error_m
+        );
+    }
     assert!((timed.goal_switches as f64) <= 0.5 * now.goal_switches as f64, "{timed:?}");
     assert!(timed.robot_band_error_m.unwrap() <= r_now, "{timed:?} against {now:?}");
     assert!(timed.lowest_goal_likelihood >= Some(config.select.threshold));

@@ -214,8 +214,11 @@ fn the_node_follows_a_person_over_dds_and_skips_bad_input() {
     assert!(lines > 20, "{lines} ticks");
 }
 
-/// `--robot-speed` is checked before the node opens a participant: exit 2, naming it.
+/// `--robot-speed` is checked before the node opens a participant: exit 2, naming it. Ignored
+/// as the DDS tests are, so that a regression that did open one does so inside the loopback
+/// namespace (.ci/run).
 #[test]
+#[ignore = "may open a DDS participant if the check regresses: run through ../shared/tools/loopback-netns.sh (.ci/run does)"]
 fn a_bad_robot_speed_is_refused_before_joining_the_graph() {
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     for bad in ["0", "-1", "11", "nan"] {
