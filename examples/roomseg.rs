@@ -30,6 +30,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "saddle_ratio" => params.saddle_ratio = v,
             "min_depth" => params.min_depth = v,
             "clutter_area" => params.clutter_area = v,
+            "wall_gap" => params.wall_gap = v,
+            "off_line_ratio" => params.off_line_ratio = v,
             _ => return Err(format!("unknown parameter {name}").into()),
         }
     }

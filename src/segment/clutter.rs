@@ -16,8 +16,17 @@ const COMPACT_SIDE: f64 = 0.4;
 /// Fraction of its bounding box that a compact blob fills.
 const COMPACT_FILL: f64 = 0.5;
 
-/// Per cell: free, or clutter standing on free floor.
-pub fn floor_without_clutter(raster: &Raster, resolution: f64, params: &Params) -> Vec<bool> {
+/// The floor for the analysis and the building's walls.
+pub struct Floor {
+    /// Per cell: free, or clutter standing on free floor.
+    pub floor: Vec<bool>,
+    /// Per cell: in an obstacle blob that touches the raster's border (the building's walls
+    /// and the unknown space around them, joined), where wall lines are read.
+    pub structure: Vec<bool>,
+}
+
+/// Per cell: free, or clutter standing on free floor; and the building's walls.
+pub fn floor_without_clutter(raster: &Raster, resolution: f64, params: &Params) -> Floor {
     let (w, h) = (raster.width, raster.height);
     let mut floor = raster.free.clone();
     let blobs = super::runs::pieces(w, h, |a| u32::from(!raster.free[a]));
@@ -36,13 +45,17 @@ pub fn floor_without_clutter(raster: &Raster, resolution: f64, params: &Params) 
             small || (fill >= COMPACT_FILL && bw.min(bh) >= COMPACT_SIDE)
         })
         .collect();
+    let mut structure = vec![false; w * h];
     for (j, runs) in blobs.runs.iter().enumerate() {
         for &(i0, i1, k) in runs {
+            let cells = j * w + i0 as usize..j * w + i1 as usize;
             if clutter[k as usize] {
-                floor[j * w + i0 as usize..j * w + i1 as usize].fill(true);
+                floor[cells].fill(true);
+            } else if blobs.pieces[k as usize].border {
+                structure[cells].fill(true);
             }
         }
     }
     debug_assert_eq!(floor.len(), w * h);
-    floor
+    Floor { floor, structure }
 }

@@ -50,6 +50,7 @@ pub mod runs;
 pub mod score;
 #[cfg(test)]
 mod tests;
+pub mod walls;
 mod watershed;
 
 use crate::error::ParamError;
@@ -74,6 +75,13 @@ pub struct Params {
     pub min_depth: f64,
     /// Obstacle blobs apart from the walls with at most this area (m²) may be clutter.
     pub clutter_area: f64,
+    /// Widest gap, metres, across which a wall line is extended as a virtual wall
+    /// ([`walls`]); 0 reads no wall lines.
+    pub wall_gap: f64,
+    /// In place of `saddle_ratio`, for a passage that no wall line passes (furniture against
+    /// a wall, a funnel-shaped room): such a passage must be narrower to separate two spaces.
+    /// At most `saddle_ratio` counts; without wall lines it is unused.
+    pub off_line_ratio: f64,
 }
 
 impl Default for Params {
@@ -84,6 +92,8 @@ impl Default for Params {
             saddle_ratio: 0.75,
             min_depth: 0.15,
             clutter_area: 12.0,
+            wall_gap: 2.0,
+            off_line_ratio: 0.55,
         }
     }
 }
@@ -116,6 +126,12 @@ impl Params {
         }
         if !nonneg(self.clutter_area) {
             return Err(bad("clutter_area", "a finite number of m² ≥ 0", self.clutter_area));
+        }
+        if !nonneg(self.wall_gap) {
+            return Err(bad("wall_gap", "a finite number of metres ≥ 0", self.wall_gap));
+        }
+        if !(self.off_line_ratio.is_finite() && self.off_line_ratio > 0.0 && self.off_line_ratio <= 1.0) {
+            return Err(bad("off_line_ratio", "in (0, 1]", self.off_line_ratio));
         }
         Ok(())
     }
@@ -261,8 +277,11 @@ pub fn segment(raster: &Raster, frame: Frame, params: &Params) -> Result<Segment
     let (w, h) = (raster.width, raster.height);
     assert_eq!(raster.free.len(), w * h, "raster size");
     // Floor for the analysis: the free cells and the clutter on them.
-    let structure = clutter::floor_without_clutter(raster, frame.resolution, params);
-    let basins = watershed::flood(w, h, &structure, frame.resolution, params);
+    let clutter::Floor { floor: mut structure, structure: walls } =
+        clutter::floor_without_clutter(raster, frame.resolution, params);
+    let walls = walls::close_openings(&mut structure, &walls, w, h, frame.resolution, params.wall_gap);
+    let mut basins = watershed::flood(w, h, &structure, &walls, frame.resolution, params);
+    walls::label_virtual(&mut basins.basin, w, h, &walls.virtual_walls);
     Ok(regions::finish(raster, basins, frame, params))
 }
 

@@ -119,7 +119,7 @@ fn furniture_does_not_split_a_room() {
 fn a_free_standing_wall_is_not_clutter() {
     // Two rooms split by a free-standing 0.1 m wall with 0.9 m gaps at both ends.
     let r = plan(8.0, 5.0, true, &[(3.95, 1.0, 4.05, 4.0)]);
-    let floor = clutter::floor_without_clutter(&r, RES, &Params::default());
+    let floor = clutter::floor_without_clutter(&r, RES, &Params::default()).floor;
     let wall = (2.5 / RES) as usize * r.width + (4.0 / RES) as usize;
     assert!(!floor[wall], "a long thin wall is kept");
     assert_eq!(run(&r).rooms.len(), 2);
@@ -319,4 +319,92 @@ fn a_ring_corridor_has_a_hole_that_holds_the_inner_room() {
     // The RON block carries the hole.
     let ron = export::rooms_block(&seg, "rooms", &labels).expect("ron");
     assert!(ron.contains("holes"), "{ron}");
+}
+
+/// A corridor along the bottom (2 m) and three rooms above it, each 4.3 m deep: A and C open
+/// onto the corridor by 0.9 m doors, B (2.5 m wide) by a 1.9 m opening, about as wide as B.
+fn open_room() -> Raster {
+    plan(
+        10.0,
+        6.6,
+        true,
+        &[
+            // the corridor's wall, with door A (1.5–2.4), opening B (4.4–6.3), door C (7.5–8.4)
+            (0.0, 2.1, 1.5, 2.2),
+            (2.4, 2.1, 4.4, 2.2),
+            (6.3, 2.1, 7.5, 2.2),
+            (8.4, 2.1, 10.0, 2.2),
+            // the partitions
+            (4.0, 2.2, 4.1, 6.6),
+            (6.6, 2.2, 6.7, 6.6),
+        ],
+    )
+}
+
+#[test]
+fn a_room_open_along_its_side_is_cut_off_the_corridor_by_its_wall_line() {
+    let r = open_room();
+    let (b, corridor) = (Point2::new(5.35, 4.5), Point2::new(5.35, 1.0));
+    // Clearance alone sees no door: B's opening is nearly as wide as B.
+    let bare = segment(&r, frame(), &Params { wall_gap: 0.0, ..Params::default() }).unwrap();
+    assert_eq!(bare.room_at(b), bare.room_at(corridor), "without wall lines B joins the corridor");
+    // The corridor's wall line runs across the opening.
+    let s = run(&r);
+    let (rb, rc) = (s.room_at(b).unwrap(), s.room_at(corridor).unwrap());
+    assert_ne!(rb, rc, "B is a room of its own");
+    let area = s.rooms[rb as usize - 1].area;
+    assert!((area - 2.5 * 4.3).abs() < 0.6, "B's area {area}");
+    // The virtual wall's cells are labelled like any free cell.
+    for (a, &f) in r.free.iter().enumerate() {
+        assert_eq!(f, s.labels[a] != 0, "cell {a}");
+    }
+    // Their door is the opening.
+    let door = s
+        .doors
+        .iter()
+        .find(|d| d.rooms == (rb.min(rc), rb.max(rc)))
+        .expect("a door between B and the corridor");
+    assert!((door.width - 1.9).abs() < 0.25, "opening {}", door.width);
+}
+
+#[test]
+fn rooms_facing_each_other_across_a_corridor_do_not_cut_it() {
+    // A 1.8 m corridor between two rows of 4 m offices whose partitions line up across it:
+    // the partitions' lines meet across the corridor, but beside that gap both sides cross
+    // the corridor's walls, so no virtual wall is drawn there.
+    let mut walls = vec![(0.0, 4.0, 12.0, 4.1), (0.0, 5.9, 12.0, 6.0)];
+    for x in [4.0, 8.0] {
+        walls.extend([(x - 0.05, 0.0, x + 0.05, 4.0), (x - 0.05, 6.0, x + 0.05, 10.0)]);
+    }
+    // Cut a 0.9 m door into each office, at its middle.
+    let r = {
+        let mut r = plan(12.0, 10.0, true, &walls);
+        for cx in [2.0, 6.0, 10.0] {
+            for (y0, y1) in [(4.0, 4.1), (5.9, 6.0)] {
+                for j in (y0 / RES) as usize..(y1 / RES).ceil() as usize {
+                    for i in ((cx - 0.45) / RES) as usize..((cx + 0.45) / RES) as usize {
+                        r.free[j * r.width + i] = true;
+                    }
+                }
+            }
+        }
+        r
+    };
+    let s = run(&r);
+    let corridor: Vec<u32> =
+        [0.5, 3.0, 4.0, 6.0, 8.0, 11.5].iter().map(|&x| s.room_at(Point2::new(x, 5.0)).unwrap()).collect();
+    assert!(corridor.iter().all(|&c| c == corridor[0]), "the corridor is one room: {corridor:?}");
+    assert_eq!(s.rooms.len(), 7, "six offices and the corridor");
+    // The line across the corridor was read: the partitions carry it.
+    let st = {
+        let mut floor = clutter::floor_without_clutter(&r, RES, &Params::default());
+        walls::close_openings(&mut floor.floor, &floor.structure, r.width, r.height, RES, 2.0)
+    };
+    assert!(
+        st.angle.abs() < 1e-9 || (st.angle - std::f64::consts::FRAC_PI_2).abs() < 1e-9,
+        "angle {}",
+        st.angle
+    );
+    let at = |x: f64, y: f64| st.lines[(y / RES) as usize * r.width + (x / RES) as usize];
+    assert!(at(4.0, 2.0) || at(3.95, 2.0) || at(4.05, 2.0), "the partition's line");
 }

@@ -2,6 +2,7 @@
 //! [`super`]).
 
 use super::Params;
+use super::walls::Structure;
 
 /// Basins of the flood, per cell of the unpadded raster.
 pub struct Basins {
@@ -41,8 +42,17 @@ impl Forest {
     }
 }
 
-/// Floods `floor` (row-major, `w` × `h`) from its clearance maxima down.
-pub fn flood(w: usize, h: usize, floor: &[bool], resolution: f64, params: &Params) -> Basins {
+/// Floods `floor` (row-major, `w` × `h`) from its clearance maxima down. A narrowing that no
+/// wall line of `structure` passes separates two basins only under
+/// [`Params::off_line_ratio`].
+pub fn flood(
+    w: usize,
+    h: usize,
+    floor: &[bool],
+    structure: &Structure,
+    resolution: f64,
+    params: &Params,
+) -> Basins {
     let mut basin = vec![u32::MAX; w * h];
     // Work on the floor's bounding box (maps carry wide margins of unknown space), padded by
     // one obstacle cell on every side: rooms that touch the border end there, and the
@@ -85,6 +95,8 @@ pub fn flood(w: usize, h: usize, floor: &[bool], resolution: f64, params: &Param
     drop(start);
     let door_max = params.door_width.1 / resolution;
     let ratio = params.saddle_ratio;
+    let off_line = params.off_line_ratio.min(ratio);
+    let near = (super::walls::NEAR_LINE / resolution).round() as usize;
     let depth = params.min_depth / resolution;
     // Per padded cell, its squared clearance (high half) and its basin (low half, `NONE` until
     // flooded): the neighbours of a cell are read with one load each.
@@ -143,7 +155,14 @@ pub fn flood(w: usize, h: usize, floor: &[bool], resolution: f64, params: &Param
         for &r in &roots {
             let r0 = f.find(r0);
             let lo = (f.peak[r as usize].min(f.peak[r0 as usize]) as f64).sqrt();
-            let door = 2.0 * s <= door_max + 1.0 && s <= ratio * lo && lo - s >= depth;
+            let door = 2.0 * s <= door_max + 1.0
+                && s <= ratio * lo
+                && lo - s >= depth
+                && (s <= off_line * lo || {
+                    // The padded cell's raster cell.
+                    let (pi, pj) = (a % pw, a / pw);
+                    structure.near_line(w, pi - 1 + i0, pj - 1 + j0, near)
+                });
             if !door {
                 // The merged basin keeps the higher peak's root.
                 let (hi, lo) = if f.peak[r as usize] > f.peak[r0 as usize] { (r, r0) } else { (r0, r) };
