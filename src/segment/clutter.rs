@@ -20,42 +20,47 @@ const COMPACT_FILL: f64 = 0.5;
 pub struct Floor {
     /// Per cell: free, or clutter standing on free floor.
     pub floor: Vec<bool>,
-    /// Per cell: in an obstacle blob that touches the raster's border (the building's walls
-    /// and the unknown space around them, joined), where wall lines are read.
-    pub structure: Vec<bool>,
+    /// Per cell: an obstacle that may be wall, where wall lines are read: a blob that touches
+    /// the raster's border (the building's walls and the space around them, joined), or a
+    /// speck (a wall seen only in pieces is a row of specks). Free-standing obstacles of any
+    /// other size (shelves, boxes, tables, a free-standing wall) are not.
+    pub walls: Vec<bool>,
 }
 
-/// Per cell: free, or clutter standing on free floor; and the building's walls.
+/// Per cell: free, or clutter standing on free floor; and the obstacles that may be walls.
 pub fn floor_without_clutter(raster: &Raster, resolution: f64, params: &Params) -> Floor {
     let (w, h) = (raster.width, raster.height);
     let mut floor = raster.free.clone();
     let blobs = super::runs::pieces(w, h, |a| u32::from(!raster.free[a]));
     let max_cells = params.clutter_area / (resolution * resolution);
-    let clutter: Vec<bool> = blobs
+    // Per blob: clutter, and a speck (which may be a piece of a wall seen in pieces).
+    let kinds: Vec<(bool, bool)> = blobs
         .pieces
         .iter()
         .map(|b| {
             if b.border || b.cells as f64 > max_cells {
-                return false;
+                return (false, false);
             }
             let bw = (b.i1 - b.i0 + 1) as f64 * resolution;
             let bh = (b.j1 - b.j0 + 1) as f64 * resolution;
             let small = bw.hypot(bh) <= SMALL_DIAGONAL;
             let fill = b.cells as f64 * resolution * resolution / (bw * bh);
-            small || (fill >= COMPACT_FILL && bw.min(bh) >= COMPACT_SIDE)
+            (small || (fill >= COMPACT_FILL && bw.min(bh) >= COMPACT_SIDE), small)
         })
         .collect();
-    let mut structure = vec![false; w * h];
+    let mut walls = vec![false; w * h];
     for (j, runs) in blobs.runs.iter().enumerate() {
         for &(i0, i1, k) in runs {
             let cells = j * w + i0 as usize..j * w + i1 as usize;
-            if clutter[k as usize] {
+            let (clutter, small) = kinds[k as usize];
+            if small || blobs.pieces[k as usize].border {
+                walls[cells.clone()].fill(true);
+            }
+            if clutter {
                 floor[cells].fill(true);
-            } else if blobs.pieces[k as usize].border {
-                structure[cells].fill(true);
             }
         }
     }
     debug_assert_eq!(floor.len(), w * h);
-    Floor { floor, structure }
+    Floor { floor, walls }
 }

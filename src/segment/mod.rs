@@ -87,13 +87,13 @@ pub struct Params {
 impl Default for Params {
     fn default() -> Self {
         Self {
-            min_room_area: 1.5,
+            min_room_area: 3.0,
             door_width: (0.5, 2.0),
             saddle_ratio: 0.75,
             min_depth: 0.15,
             clutter_area: 12.0,
             wall_gap: 2.0,
-            off_line_ratio: 0.55,
+            off_line_ratio: 0.6,
         }
     }
 }
@@ -277,7 +277,7 @@ pub fn segment(raster: &Raster, frame: Frame, params: &Params) -> Result<Segment
     let (w, h) = (raster.width, raster.height);
     assert_eq!(raster.free.len(), w * h, "raster size");
     // Floor for the analysis: the free cells and the clutter on them.
-    let clutter::Floor { floor: mut structure, structure: walls } =
+    let clutter::Floor { floor: mut structure, walls } =
         clutter::floor_without_clutter(raster, frame.resolution, params);
     let walls = walls::close_openings(&mut structure, &walls, w, h, frame.resolution, params.wall_gap);
     let mut basins = watershed::flood(w, h, &structure, &walls, frame.resolution, params);

@@ -398,7 +398,7 @@ fn rooms_facing_each_other_across_a_corridor_do_not_cut_it() {
     // The line across the corridor was read: the partitions carry it.
     let st = {
         let mut floor = clutter::floor_without_clutter(&r, RES, &Params::default());
-        walls::close_openings(&mut floor.floor, &floor.structure, r.width, r.height, RES, 2.0)
+        walls::close_openings(&mut floor.floor, &floor.walls, r.width, r.height, RES, 2.0)
     };
     assert!(
         st.angle.abs() < 1e-9 || (st.angle - std::f64::consts::FRAC_PI_2).abs() < 1e-9,

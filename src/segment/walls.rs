@@ -111,16 +111,16 @@ impl Axis {
 fn edges(floor: &[bool], walls: &[bool], w: usize, h: usize) -> Vec<(f64, f64)> {
     let mut out = Vec::new();
     for j in 0..h {
-        let row = &floor[j * w..(j + 1) * w];
         for i in 0..w {
             let a = j * w + i;
-            if row[i] || !walls[a] {
+            if !walls[a] {
                 continue;
             }
-            let touches = (i > 0 && row[i - 1])
-                || (i + 1 < w && row[i + 1])
-                || (j > 0 && floor[a - w])
-                || (j + 1 < h && floor[a + w]);
+            let open = |b: usize| floor[b] && !walls[b];
+            let touches = (i > 0 && open(a - 1))
+                || (i + 1 < w && open(a + 1))
+                || (j > 0 && open(a - w))
+                || (j + 1 < h && open(a + w));
             if touches {
                 out.push((i as f64, j as f64));
             }
@@ -146,12 +146,12 @@ fn alignment(edges: &[(f64, f64)], angle: f64, span: usize, hist: &mut Vec<u32>)
     hist.iter().map(|&n| n as u64 * n as u64).sum()
 }
 
-/// The dominant wall direction in [0, π/2): a 1° scan refined to 0.1° (ties to the smaller
-/// turn).
+/// The dominant wall direction in [0, π/2): a 1° scan over every fourth edge cell, refined to
+/// 0.1° over all of them (ties to the smaller turn).
 fn dominant_angle(edges: &[(f64, f64)], w: usize, h: usize) -> f64 {
     let span = w + h;
     let mut hist = Vec::new();
-    let mut best_of = |angles: &mut dyn Iterator<Item = f64>| {
+    let mut best_of = |edges: &[(f64, f64)], angles: &mut dyn Iterator<Item = f64>| {
         let mut best = (0u64, 0.0f64);
         for a in angles {
             let score = alignment(edges, a, span, &mut hist);
@@ -162,13 +162,12 @@ fn dominant_angle(edges: &[(f64, f64)], w: usize, h: usize) -> f64 {
         best.1
     };
     let deg = std::f64::consts::PI / 180.0;
-    let coarse = best_of(&mut (0..90).map(|k| k as f64 * deg));
+    let sample: Vec<(f64, f64)> = edges.iter().step_by(4).copied().collect();
+    let coarse = best_of(&sample, &mut (0..90).map(|k| k as f64 * deg));
     // Nearest the coarse angle first, so that ties (a small turn moves no edge to another
     // bin) keep it.
-    let fine = best_of(
-        &mut (0..=20)
-            .map(|k: i32| coarse + ((k + 1) / 2 * if k % 2 == 1 { -1 } else { 1 }) as f64 * 0.1 * deg),
-    );
+    let turn = |k: i32| ((k + 1) / 2 * if k % 2 == 1 { -1 } else { 1 }) as f64 * 0.1 * deg;
+    let fine = best_of(edges, &mut (0..=20).map(|k| coarse + turn(k)));
     fine.rem_euclid(std::f64::consts::FRAC_PI_2)
 }
 

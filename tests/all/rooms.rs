@@ -202,8 +202,8 @@ fn nav2_maps_segment_into_their_open_halls() {
 /// own outputs reproduces its published per-map recall and precision (the data's README, from
 /// `average_evaluation.txt` of declutter-reconstruct; printed to 3 decimals in %, so within half
 /// a unit of the last), and stam's means per set stay at what docs/rooms.md reports (a floor
-/// 0.5 points below, against regressions). On the Cartesium both are above ROSE²'s means; on
-/// Freiburg 079 neither is yet (docs/rooms.md says where the points are lost).
+/// 0.5 points below, against regressions). Both are above ROSE²'s means on the Cartesium; on
+/// Freiburg 079 the precision is, the recall is 1.1 points short (docs/rooms.md says where).
 #[test]
 #[ignore = "reads ../shared/data/roomseg-real"]
 fn real_slam_maps_are_scored_by_the_rose2_protocol() {
@@ -226,7 +226,7 @@ fn real_slam_maps_are_scored_by_the_rose2_protocol() {
         ("ubremen_partial", "map17", 91.537, 79.814),
     ];
     // stam's means (recall, precision) per set, as docs/rooms.md reports them.
-    const STAM: [(f64, f64); 2] = [(95.001, 89.891), (97.280, 85.127)];
+    const STAM: [(f64, f64); 2] = [(95.671, 91.823), (96.164, 91.235)];
     let data = crate::shared_data().join("roomseg-real");
     let params = stam::segment::Params::default();
     for ((set, maps), (want_r, want_p)) in REAL_SETS.iter().zip(STAM) {
