@@ -2,7 +2,9 @@
 //! room-segmentation benchmark's maps from `../shared/data/roomseg` (or `STAM_SHARED_DATA`)
 //! when present: its largest map (office_g, 2050 × 2314 px), a furnished office (office_a) and
 //! a laser scan (lab_ipa). `edt` is the exact distance transform of office_g alone, the floor
-//! of any clearance-based method, measured in the same run. The peers (scipy's EDT and
+//! of any clearance-based method, and `no-wall-lines` the same map with `wall_gap` 0, both
+//! measured in the same run; `cartesium-map17` is the largest real SLAM map of the ROSE²
+//! evaluation (`roomseg-real`). The peers (scipy's EDT and
 //! scikit-image's watershed) are timed by `benches/scripts/roomseg_peers.py`.
 //!
 //! Run: `cargo bench --bench rooms`.
@@ -43,6 +45,12 @@ fn bench(c: &mut Criterion) {
             b.iter(|| pool.install(|| stam::segment::segment(black_box(&raster), frame, &Params::default())))
         });
         if name == "office_g" {
+            // The same map without wall lines: the cost of reading the structure, measured in
+            // the same run.
+            let bare = Params { wall_gap: 0.0, ..Params::default() };
+            g.bench_function("no-wall-lines/office_g", |b| {
+                b.iter(|| pool.install(|| stam::segment::segment(black_box(&raster), frame, &bare)))
+            });
             g.bench_function("edt/office_g", |b| {
                 b.iter(|| {
                     pool.install(|| {
@@ -53,6 +61,20 @@ fn bench(c: &mut Criterion) {
                 })
             });
         }
+    }
+    // The largest real SLAM map of the ROSE² evaluation.
+    let real = shared().join("roomseg-real").join("ubremen_partial");
+    match stam::segment::score::RealMap::read(&real, "map17") {
+        Ok(m) => {
+            g.bench_function("cartesium-map17", |b| {
+                b.iter(|| {
+                    pool.install(|| {
+                        stam::segment::segment(black_box(&m.raster), m.frame(), &Params::default())
+                    })
+                })
+            });
+        }
+        Err(_) => eprintln!("skipping cartesium-map17: no {}", real.display()),
     }
     g.finish();
 }

@@ -23,16 +23,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for k in args.iter().enumerate().filter(|(_, a)| *a == "--set").map(|(k, _)| k + 1) {
         let (name, value) = args.get(k).and_then(|s| s.split_once('=')).ok_or("--set name=value")?;
         let v: f64 = value.parse()?;
-        match name {
-            "min_room_area" => params.min_room_area = v,
-            "door_min" => params.door_width.0 = v,
-            "door_max" => params.door_width.1 = v,
-            "saddle_ratio" => params.saddle_ratio = v,
-            "min_depth" => params.min_depth = v,
-            "clutter_area" => params.clutter_area = v,
-            "wall_gap" => params.wall_gap = v,
-            "off_line_ratio" => params.off_line_ratio = v,
-            _ => return Err(format!("unknown parameter {name}").into()),
+        if !params.set(name, v) {
+            return Err(format!("unknown parameter {name}; known: {}", Params::NAMES.join(", ")).into());
         }
     }
     let mut rows = Vec::new();

@@ -3,7 +3,7 @@
 //! Freiburg building 079 and of the Bremen Cartesium), every ground-truth colour a room,
 //! regions of 200 px or less dropped on both sides, nothing masked (`stam::segment::score`).
 //!
-//! `cargo run --release --example roomseg_real [-- DATA] [--json FILE] [--out DIR]`
+//! `cargo run --release --example roomseg_real [-- DATA] [--json FILE] [--out DIR] [--set name=value]`
 //!
 //! For each map: stam's recall and precision (mean over rooms and over segments, and pooled
 //! over pixels) beside ROSE²'s own output scored the same way, and the time to segment (run
@@ -25,7 +25,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let json = args.iter().position(|a| a == "--json").and_then(|k| args.get(k + 1)).cloned();
     let out = args.iter().position(|a| a == "--out").and_then(|k| args.get(k + 1)).map(PathBuf::from);
-    let params = Params::default();
+    let mut params = Params::default();
+    // `--set name=value`, for parameter studies.
+    for k in args.iter().enumerate().filter(|(_, a)| *a == "--set").map(|(k, _)| k + 1) {
+        let (name, value) = args.get(k).and_then(|s| s.split_once('=')).ok_or("--set name=value")?;
+        if !params.set(name, value.parse()?) {
+            return Err(format!("unknown parameter {name}; known: {}", Params::NAMES.join(", ")).into());
+        }
+    }
     let mut rows = Vec::new();
     for (set, maps) in REAL_SETS {
         let dir = data.join(set);

@@ -22,6 +22,14 @@
 //! stays whole. Basins with less floor than `min_room_area` join the neighbour with which they
 //! share the longest border.
 //!
+//! Clearance misses a room whose opening is as wide as the room, or whose wall the scan saw
+//! only in pieces. Before the flood, [`walls`] reads the building's structure as ROSE² does:
+//! the walls' dominant direction, the wall lines along and across it, and a *virtual wall*
+//! across each gap of a line where the space beside the gap runs on along the wall (a door, a
+//! room's open side; not a corridor between two rooms that face each other). The flood treats
+//! virtual walls as obstacles, and a narrowing that no wall line passes must be narrower
+//! (`off_line_ratio` in place of `saddle_ratio`) to separate two rooms.
+//!
 //! Furniture and scan clutter would create false saddles (a gap between a table and a wall).
 //! Before the distance transform, *clutter* is taken out: obstacle blobs that do not touch the
 //! map's outer obstacle mass and are small or compact ([`clutter`]). Walls, even free-standing
@@ -99,6 +107,36 @@ impl Default for Params {
 }
 
 impl Params {
+    /// The names [`Params::set`] takes.
+    pub const NAMES: [&'static str; 8] = [
+        "min_room_area",
+        "door_min",
+        "door_max",
+        "saddle_ratio",
+        "min_depth",
+        "clutter_area",
+        "wall_gap",
+        "off_line_ratio",
+    ];
+
+    /// Sets one parameter by its field's name (`door_min` and `door_max` for the two ends of
+    /// `door_width`), for parameter studies and tools; false, and nothing set, for a name not
+    /// in [`Params::NAMES`]. Ranges are checked by [`Params::validate`].
+    pub fn set(&mut self, name: &str, value: f64) -> bool {
+        match name {
+            "min_room_area" => self.min_room_area = value,
+            "door_min" => self.door_width.0 = value,
+            "door_max" => self.door_width.1 = value,
+            "saddle_ratio" => self.saddle_ratio = value,
+            "min_depth" => self.min_depth = value,
+            "clutter_area" => self.clutter_area = value,
+            "wall_gap" => self.wall_gap = value,
+            "off_line_ratio" => self.off_line_ratio = value,
+            _ => return false,
+        }
+        true
+    }
+
     /// Checks every parameter's range.
     pub fn validate(&self) -> Result<(), ParamError> {
         let bad = |what: &'static str, expected: &'static str, value: f64| ParamError {

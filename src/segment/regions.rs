@@ -213,41 +213,24 @@ fn holes(
     }
     // The other cells of the box, in 4-connected pieces; those that touch the box's edge are
     // outside the room.
-    let mut seen = vec![false; bw * bh];
+    let others = super::runs::pieces4(bw, bh, |b| u32::from(!piece((j0 + b / bw) * w + i0 + b % bw)));
     let mut out = Vec::new();
-    for sj in 0..bh {
-        for si in 0..bw {
-            let a0 = (j0 + sj) * w + i0 + si;
-            if seen[sj * bw + si] || piece(a0) {
-                continue;
-            }
-            let (mut cells, mut edge) = (Vec::new(), false);
-            let mut stack = vec![(si, sj)];
-            seen[sj * bw + si] = true;
-            while let Some((x, y)) = stack.pop() {
-                cells.push((x, y));
-                edge |= x == 0 || y == 0 || x == bw - 1 || y == bh - 1;
-                let next = [(x.wrapping_sub(1), y), (x + 1, y), (x, y.wrapping_sub(1)), (x, y + 1)];
-                for (nx, ny) in next {
-                    if nx < bw && ny < bh && !seen[ny * bw + nx] && !piece((j0 + ny) * w + i0 + nx) {
-                        seen[ny * bw + nx] = true;
-                        stack.push((nx, ny));
-                    }
+    for (k, p) in others.pieces.iter().enumerate() {
+        if p.border || p.cells < min_cells {
+            continue;
+        }
+        let mut mask = vec![0u32; bw * bh];
+        for (y, row) in others.runs.iter().enumerate().take(p.j1 + 1).skip(p.j0) {
+            for &(s, e, id) in row {
+                if id as usize == k {
+                    mask[y * bw + s as usize..y * bw + e as usize].fill(1);
                 }
             }
-            if edge || cells.len() < min_cells {
-                continue;
-            }
-            let mut mask = vec![0u32; bw * bh];
-            for &(x, y) in &cells {
-                mask[y * bw + x] = 1;
-            }
-            let first = cells.iter().map(|&(x, y)| y * bw + x).min().unwrap_or(0);
-            let box_frame = Frame { origin: frame.at(i0 as f64, j0 as f64), ..frame };
-            let mut ring = outline(&mask, bw, bh, first, box_frame);
-            ring.reverse();
-            out.push(ring);
         }
+        let box_frame = Frame { origin: frame.at(i0 as f64, j0 as f64), ..frame };
+        let mut ring = outline(&mask, bw, bh, p.first, box_frame);
+        ring.reverse();
+        out.push(ring);
     }
     out
 }

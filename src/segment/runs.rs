@@ -67,6 +67,19 @@ pub(crate) fn for_each_border(values: &[u32], w: usize, none: u32, mut f: impl F
 /// Two passes over runs: each run joins the runs of the row below that touch it (diagonally
 /// included) and have its class, through a union-find over runs. O(cells).
 pub fn pieces(w: usize, h: usize, class: impl Fn(usize) -> u32) -> Pieces {
+    pieces_by(w, h, 1, class)
+}
+
+/// The 4-connected pieces, as [`pieces`] finds the 8-connected ones: runs join the runs of
+/// the row below that share a column with them. The complement of an 8-connected region falls
+/// into 4-connected pieces (its holes and its outside).
+pub fn pieces4(w: usize, h: usize, class: impl Fn(usize) -> u32) -> Pieces {
+    pieces_by(w, h, 0, class)
+}
+
+/// Pieces whose runs join a run of the row below that reaches within `reach` columns of them
+/// (1: 8-connected, 0: 4-connected).
+fn pieces_by(w: usize, h: usize, reach: u32, class: impl Fn(usize) -> u32) -> Pieces {
     let mut runs: Vec<Vec<(u32, u32, u32)>> = Vec::with_capacity(h);
     let mut parent: Vec<u32> = Vec::new();
     let mut run_class: Vec<u32> = Vec::new();
@@ -92,11 +105,13 @@ pub fn pieces(w: usize, h: usize, class: impl Fn(usize) -> u32) -> Pieces {
             // Both lists are sorted by column: a merge-like sweep finds the touching pairs.
             let mut k = 0;
             for &(s, e, id) in &here {
-                while k < below.len() && below[k].1 < s {
+                // Runs are [start, end): below touches when it ends at or after s − reach and
+                // starts before e + reach.
+                while k < below.len() && below[k].1 + reach <= s {
                     k += 1;
                 }
                 let mut m = k;
-                while m < below.len() && below[m].0 <= e {
+                while m < below.len() && below[m].0 < e + reach {
                     if run_class[below[m].2 as usize] == run_class[id as usize] {
                         let (a, b) = (find(&mut parent, id), find(&mut parent, below[m].2));
                         if a != b {
@@ -156,5 +171,9 @@ mod tests {
         assert_eq!((ones.class, ones.cells, ones.first, ones.border), (1, 3, 0, true));
         assert_eq!((ones.i0, ones.i1, ones.j0, ones.j1), (0, 1, 0, 2));
         assert_eq!((p.pieces[1].class, p.pieces[1].cells), (2, 2));
+        // 4-connected, the ones fall apart.
+        let p4 = pieces4(3, 3, |a| cls[a]);
+        assert_eq!(p4.pieces.len(), 4);
+        assert_eq!(p4.pieces.iter().filter(|p| p.class == 1).count(), 3);
     }
 }

@@ -408,3 +408,17 @@ fn rooms_facing_each_other_across_a_corridor_do_not_cut_it() {
     let at = |x: f64, y: f64| st.lines[(y / RES) as usize * r.width + (x / RES) as usize];
     assert!(at(4.0, 2.0) || at(3.95, 2.0) || at(4.05, 2.0), "the partition's line");
 }
+
+#[test]
+fn parameters_are_set_by_name() {
+    let mut p = Params::default();
+    for (k, name) in Params::NAMES.iter().enumerate() {
+        assert!(p.set(name, 0.01 * (k + 1) as f64), "{name}");
+    }
+    assert_eq!(p.min_room_area, 0.01);
+    assert_eq!(p.door_width, (0.02, 0.03));
+    assert_eq!(p.off_line_ratio, 0.08);
+    let before = p;
+    assert!(!p.set("min_roomarea", 1.0));
+    assert_eq!(p, before, "an unknown name sets nothing");
+}
