@@ -222,6 +222,10 @@ pub struct SegmentationSpec {
     /// Widest passage, metres, that separates two rooms.
     #[serde(default)]
     pub max_door_width: Option<f64>,
+    /// Widest gap, metres, across which a wall line is extended as a virtual wall; 0 reads no
+    /// wall lines.
+    #[serde(default)]
+    pub wall_gap: Option<f64>,
 }
 
 impl SegmentationSpec {
@@ -231,6 +235,7 @@ impl SegmentationSpec {
         crate::segment::Params {
             min_room_area: self.min_room_area.unwrap_or(d.min_room_area),
             door_width: (min_door_width, self.max_door_width.unwrap_or(d.door_width.1)),
+            wall_gap: self.wall_gap.unwrap_or(d.wall_gap),
             ..d
         }
     }

@@ -110,6 +110,8 @@ fn map_rooms_reads_a_bare_image_and_rejects_bad_input_with_exit_2() {
         (vec!["map", "rooms", p, "--resolution", "-1"], "--resolution must be in [0.0001, 100]"),
         (vec!["map", "rooms", p, "--resolution", "1e308"], "--resolution must be in [0.0001, 100]"),
         (vec!["map", "rooms", p, "--resolution", "0.05", "--min-room-area=-2"], "min_room_area"),
+        (vec!["map", "rooms", p, "--resolution", "0.05", "--wall-gap=-1"], "wall_gap"),
+        (vec!["map", "rooms", p, "--resolution", "0.05", "--wall-gap", "nan"], "wall_gap"),
     ] {
         let out = stam(&args);
         let err = String::from_utf8_lossy(&out.stderr);

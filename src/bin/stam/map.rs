@@ -46,6 +46,10 @@ pub enum MapCommand {
         /// Widest opening that separates two rooms, metres.
         #[arg(long, default_value_t = Params::default().door_width.1)]
         door_max: f64,
+        /// Widest gap, metres, across which a wall line is extended as a virtual wall; 0 reads
+        /// no wall lines (clearance alone).
+        #[arg(long, default_value_t = Params::default().wall_gap)]
+        wall_gap: f64,
         /// Print the rooms and doors as JSON.
         #[arg(long)]
         json: bool,
@@ -55,8 +59,19 @@ pub enum MapCommand {
 pub fn run(command: MapCommand) -> Result<ExitCode> {
     match command {
         MapCommand::Info { map, json } => info(&map, json),
-        MapCommand::Rooms { map, resolution, out, labels_out, min_room_area, door_min, door_max, json } => {
-            let params = Params { min_room_area, door_width: (door_min, door_max), ..Params::default() };
+        MapCommand::Rooms {
+            map,
+            resolution,
+            out,
+            labels_out,
+            min_room_area,
+            door_min,
+            door_max,
+            wall_gap,
+            json,
+        } => {
+            let params =
+                Params { min_room_area, door_width: (door_min, door_max), wall_gap, ..Params::default() };
             params.validate().map_err(bad)?;
             if let Some(dir) = &out {
                 crate::out_dir(dir)?;
