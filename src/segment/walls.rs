@@ -6,9 +6,10 @@
 //! line. As ROSE² does (Luperto et al., RA-L 2022), this step reads the building's structure
 //! before the watershed:
 //!
-//! 1. **Dominant direction.** The edge cells of the floor (obstacle cells beside a floor cell)
-//!    are projected on two perpendicular axes; the angle at which the projections are most
-//!    peaked (the sum of squared counts of 1-cell bins) is the walls' direction.
+//! 1. **Dominant direction.** The edge cells of the walls (the obstacle cells that may be wall,
+//!    [`super::clutter::Floor::walls`], beside a floor cell) are projected on two
+//!    perpendicular axes; the angle at which the projections are most peaked (the sum of
+//!    squared counts of 1-cell bins) is the walls' direction.
 //! 2. **Wall lines.** Along each axis, an offset whose count of edge cells is a local maximum
 //!    is a candidate line; the edge cells within one cell of it are its wall. Pieces of wall
 //!    on it joined across gaps of at most [`super::Params::wall_gap`] make a *chain*; a chain
