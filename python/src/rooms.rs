@@ -24,7 +24,7 @@ pub struct Rooms {
 /// `min_room_area` (m²): smaller rooms join a neighbour; `door_width` (metres): the narrowest
 /// opening listed as a door and the widest that separates two rooms.
 #[pyfunction]
-#[pyo3(signature = (map, resolution = None, min_room_area = 3.0, door_width = (0.5, 2.0)))]
+#[pyo3(signature = (map, resolution = None, min_room_area = 2.5, door_width = (0.5, 2.0)))]
 pub fn segment_rooms(
     py: Python<'_>,
     map: &Bound<'_, PyAny>,

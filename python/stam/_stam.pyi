@@ -253,6 +253,6 @@ class Rooms:
 def segment_rooms(
     map: Union[Grid, npt.NDArray[np.uint8]],
     resolution: Optional[float] = None,
-    min_room_area: float = 3.0,
+    min_room_area: float = 2.5,
     door_width: tuple[float, float] = (0.5, 2.0),
 ) -> Rooms: ...

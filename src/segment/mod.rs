@@ -28,7 +28,8 @@
 //! across each gap of a line where the space beside the gap runs on along the wall (a door, a
 //! room's open side; not a corridor between two rooms that face each other). The flood treats
 //! virtual walls as obstacles, and a narrowing that no wall line passes must be narrower
-//! (`off_line_ratio` in place of `saddle_ratio`) to separate two rooms.
+//! (`off_line_ratio` in place of `saddle_ratio`), between spaces that already hold
+//! `off_line_area` of floor each, to separate two rooms.
 //!
 //! Furniture and scan clutter would create false saddles (a gap between a table and a wall).
 //! Before the distance transform, *clutter* is taken out: obstacle blobs that do not touch the
@@ -90,25 +91,29 @@ pub struct Params {
     /// a wall, a funnel-shaped room): such a passage must be narrower to separate two spaces.
     /// At most `saddle_ratio` counts; without wall lines it is unused.
     pub off_line_ratio: f64,
+    /// ... and the smaller of the two spaces must already hold this much floor (m²) above the
+    /// passage when the flood meets it: a pocket beside a cabinet does not split a room.
+    pub off_line_area: f64,
 }
 
 impl Default for Params {
     fn default() -> Self {
         Self {
-            min_room_area: 3.0,
+            min_room_area: 2.5,
             door_width: (0.5, 2.0),
             saddle_ratio: 0.75,
             min_depth: 0.15,
             clutter_area: 12.0,
             wall_gap: 2.0,
             off_line_ratio: 0.6,
+            off_line_area: 1.5,
         }
     }
 }
 
 impl Params {
     /// The names [`Params::set`] takes.
-    pub const NAMES: [&'static str; 8] = [
+    pub const NAMES: [&'static str; 9] = [
         "min_room_area",
         "door_min",
         "door_max",
@@ -117,6 +122,7 @@ impl Params {
         "clutter_area",
         "wall_gap",
         "off_line_ratio",
+        "off_line_area",
     ];
 
     /// Sets one parameter by its field's name (`door_min` and `door_max` for the two ends of
@@ -132,6 +138,7 @@ impl Params {
             "clutter_area" => self.clutter_area = value,
             "wall_gap" => self.wall_gap = value,
             "off_line_ratio" => self.off_line_ratio = value,
+            "off_line_area" => self.off_line_area = value,
             _ => return false,
         }
         true
@@ -170,6 +177,9 @@ impl Params {
         }
         if !(self.off_line_ratio.is_finite() && self.off_line_ratio > 0.0 && self.off_line_ratio <= 1.0) {
             return Err(bad("off_line_ratio", "in (0, 1]", self.off_line_ratio));
+        }
+        if !nonneg(self.off_line_area) {
+            return Err(bad("off_line_area", "a finite number of m² ≥ 0", self.off_line_area));
         }
         Ok(())
     }

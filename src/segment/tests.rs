@@ -157,8 +157,16 @@ fn small_spaces_join_their_neighbour() {
     let r = plan(6.0, 5.0, true, &[(0.0, 3.8, 0.35, 3.9), (0.85, 3.8, 1.2, 3.9), (1.1, 3.8, 1.2, 5.0)]);
     let s = run(&r);
     assert_eq!(s.rooms.len(), 1, "{:?}", s.rooms.iter().map(|r| r.area).collect::<Vec<_>>());
-    let p = Params { min_room_area: 0.1, ..Params::default() };
+    // Kept apart with a smaller minimum, and with no minimum floor for a narrowing off the
+    // wall lines (the niche's walls are too short to carry one).
+    let p = Params { min_room_area: 0.1, off_line_area: 0.0, ..Params::default() };
     assert_eq!(segment(&r, frame(), &p).unwrap().rooms.len(), 2);
+    let p = Params { min_room_area: 0.1, ..Params::default() };
+    assert_eq!(
+        segment(&r, frame(), &p).unwrap().rooms.len(),
+        1,
+        "a 1 m² pocket off every line does not split"
+    );
 }
 
 #[test]
@@ -418,6 +426,7 @@ fn parameters_are_set_by_name() {
     assert_eq!(p.min_room_area, 0.01);
     assert_eq!(p.door_width, (0.02, 0.03));
     assert_eq!(p.off_line_ratio, 0.08);
+    assert_eq!(p.off_line_area, 0.09);
     let before = p;
     assert!(!p.set("min_roomarea", 1.0));
     assert_eq!(p, before, "an unknown name sets nothing");

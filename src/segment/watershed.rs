@@ -32,6 +32,8 @@ impl Basins {
 
 struct Forest {
     parent: Vec<u32>,
+    /// Cells flooded into the basin so far (at a root).
+    size: Vec<u32>,
     /// Squared clearance of the basin's peak, cells².
     peak: Vec<u32>,
 }
@@ -44,7 +46,8 @@ impl Forest {
 
 /// Floods `floor` (row-major, `w` × `h`) from its clearance maxima down. A narrowing that no
 /// wall line of `structure` passes separates two basins only under
-/// [`Params::off_line_ratio`].
+/// [`Params::off_line_ratio`], and only when the smaller already holds
+/// [`Params::off_line_area`] of floor.
 pub fn flood(
     w: usize,
     h: usize,
@@ -97,13 +100,14 @@ pub fn flood(
     let ratio = params.saddle_ratio;
     let off_line = params.off_line_ratio.min(ratio);
     let near = (super::walls::NEAR_LINE / resolution).round() as usize;
+    let off_size = (params.off_line_area / (resolution * resolution)).ceil() as u32;
     let depth = params.min_depth / resolution;
     // Per padded cell, its squared clearance (high half) and its basin (low half, `NONE` until
     // flooded): the neighbours of a cell are read with one load each.
     const NONE: u64 = u32::MAX as u64;
     let mut cell: Vec<u64> = key.iter().map(|&k| (k as u64) << 32 | NONE).collect();
     drop(key);
-    let mut f = Forest { parent: Vec::new(), peak: Vec::new() };
+    let mut f = Forest { parent: Vec::new(), size: Vec::new(), peak: Vec::new() };
     let pwi = pw as isize;
     let offsets = [-pwi - 1, -pwi, -pwi + 1, -1, 1, pwi - 1, pwi, pwi + 1];
     let mut roots: Vec<u32> = Vec::with_capacity(8);
@@ -131,12 +135,14 @@ pub fn flood(
         if up == NONE {
             let id = f.parent.len() as u32;
             f.parent.push(id);
+            f.size.push(1);
             f.peak.push(k);
             cell[a] = (k as u64) << 32 | id as u64;
             continue;
         }
         let r0 = f.find(up as u32);
         cell[a] = (k as u64) << 32 | r0 as u64;
+        f.size[r0 as usize] += 1;
         if single {
             continue;
         }
@@ -158,7 +164,7 @@ pub fn flood(
             let door = 2.0 * s <= door_max + 1.0
                 && s <= ratio * lo
                 && lo - s >= depth
-                && (s <= off_line * lo || {
+                && ((s <= off_line * lo && f.size[r as usize].min(f.size[r0 as usize]) >= off_size) || {
                     // The padded cell's raster cell.
                     let (pi, pj) = (a % pw, a / pw);
                     structure.near_line(w, pi - 1 + i0, pj - 1 + j0, near)
@@ -167,6 +173,7 @@ pub fn flood(
                 // The merged basin keeps the higher peak's root.
                 let (hi, lo) = if f.peak[r as usize] > f.peak[r0 as usize] { (r, r0) } else { (r0, r) };
                 f.parent[lo as usize] = hi;
+                f.size[hi as usize] += f.size[lo as usize];
             }
         }
     }

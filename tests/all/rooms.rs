@@ -204,8 +204,8 @@ fn nav2_maps_segment_into_their_open_halls() {
 /// own outputs reproduces its published per-map recall and precision (the data's README, from
 /// `average_evaluation.txt` of declutter-reconstruct; printed to 3 decimals in %, so within half
 /// a unit of the last), and stam's means per set stay at what docs/rooms.md reports (a floor
-/// 0.5 points below, against regressions). Both are above ROSE²'s means on the Cartesium; on
-/// Freiburg 079 the precision is, the recall is 1.1 points short (docs/rooms.md says where).
+/// 0.5 points below, against regressions); both are at or above ROSE²'s published means on
+/// both sets, which is asserted too.
 #[test]
 #[ignore = "reads ../shared/data/roomseg-real"]
 fn real_slam_maps_are_scored_by_the_rose2_protocol() {
@@ -228,7 +228,7 @@ fn real_slam_maps_are_scored_by_the_rose2_protocol() {
         ("ubremen_partial", "map17", 91.537, 79.814),
     ];
     // stam's means (recall, precision) per set, as docs/rooms.md reports them.
-    const STAM: [(f64, f64); 2] = [(95.671, 91.823), (96.164, 91.235)];
+    const STAM: [(f64, f64); 2] = [(97.010, 91.056), (94.814, 92.059)];
     let data = crate::shared_data().join("roomseg-real");
     let params = stam::segment::Params::default();
     for ((set, maps), (want_r, want_p)) in REAL_SETS.iter().zip(STAM) {
@@ -257,5 +257,9 @@ fn real_slam_maps_are_scored_by_the_rose2_protocol() {
         let n = maps.len() as f64;
         let (r, p) = (100.0 * r / n, 100.0 * p / n);
         assert!(r >= want_r - 0.5 && p >= want_p - 0.5, "{set}: stam {r:.3} / {p:.3}");
+        // ROSE²'s published means over the same maps (the data's README).
+        let (rose_r, rose_p) =
+            if *set == "freiburg079_partial" { (96.765, 90.910) } else { (93.477, 81.210) };
+        assert!(r >= rose_r && p >= rose_p, "{set}: stam {r:.3} / {p:.3} against ROSE² {rose_r} / {rose_p}");
     }
 }
