@@ -43,6 +43,12 @@ pub enum Error {
     /// A MovingAI file.
     #[error(transparent)]
     MovingAi(#[from] MovingAiError),
+    /// A timeline: its tracks, task windows, or the state at some time.
+    #[error(transparent)]
+    Timeline(#[from] crate::timeline::TimelineError),
+    /// The ticks of a run.
+    #[error(transparent)]
+    Schedule(#[from] crate::live::ScheduleError),
     /// Any other parameter out of range.
     #[error("{0}")]
     Parameter(String),

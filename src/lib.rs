@@ -20,8 +20,11 @@
 //! | one tick of all of the above | [`pipeline::Stam`] |
 //! | s_E(t), τ(t) for every t: tracks, task windows | [`timeline::Timeline`] |
 //! | ticks over time, kept maps, stable β, replanning | [`live::Live`] ([`pipeline::Maps`] keeps the maps) |
+//! | the loop every door runs: schedule, driving, s_E(t) from the timeline and reported people | [`live::Player`], [`timeline::PeopleTracker`] |
+//! | what a run or a tick reports (JSON, Python) | [`report`] |
+//! | the topics that bags and the ROS 2 node write | [`formats::topics`] |
 //! | robots that share one STAM: who serves which task, goals apart | [`team::Team`], [`team::assign`] |
-//! | a robot's live inputs and outputs over ROS 2 | [`ros`] (the node: feature `ros2`) |
+//! | a robot's live inputs and outputs over ROS 2 | `ros` (the node, transport only: feature `ros2`) |
 //!
 //! ## Example
 //!
@@ -69,6 +72,7 @@ pub mod plan;
 #[cfg(feature = "render")]
 pub mod render;
 pub mod report;
+#[cfg(feature = "ros2")]
 pub mod ros;
 pub mod scenes;
 pub mod segment;

@@ -9,16 +9,18 @@
 //! | what | type |
 //! | --- | --- |
 //! | each A_E^i, A_E, cost, gain | `nav_msgs/msg/OccupancyGrid`: round(100·value), −1 where unknown or NaN |
-//! | β | `geometry_msgs/msg/PoseStamped` |
+//! | β, the robot | `geometry_msgs/msg/PoseStamped` |
 //! | the path | `nav_msgs/msg/Path` |
+//! | the keepout filter's info | `nav2_msgs/msg/CostmapFilterInfo` |
+//!
+//! What is written, under which topic and when, is the topic tree's ([`super::topics`]): the
+//! bag is one of its sinks, as the ROS 2 node's publishers are.
 //!
 //! The file is written to a temporary name and renamed by [`Bag::finish`]: a bag that was not
 //! finished never replaces the user's file. Chunks are not compressed (`mcap compress` can do it
 //! afterwards).
 
 use super::FormatError;
-use crate::geom::Pose2;
-use crate::space::GridSpace;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -54,16 +56,6 @@ pub struct Bag {
 
 fn io(path: &Path, e: impl std::fmt::Display) -> FormatError {
     FormatError::new(path.display().to_string(), e.to_string())
-}
-
-/// A ROS topic name from free text: letters, digits and `_`, not starting with a digit.
-pub fn topic_part(s: &str) -> String {
-    let mut t: String =
-        s.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
-    if t.is_empty() || t.starts_with(|c: char| c.is_ascii_digit()) {
-        t.insert(0, '_');
-    }
-    t
 }
 
 impl Bag {
@@ -119,57 +111,16 @@ impl Bag {
         topic: &str,
         ty: &'static str,
         text: fn() -> String,
-        t: f64,
+        stamp: &msg::Time,
         m: &T,
     ) -> Result<(), FormatError> {
         let (channel_id, sequence) = self.channel(topic, ty, text)?;
         let data = msg::to_cdr(m).map_err(|e| io(&self.path, e))?;
-        let ns = msg::nanoseconds(t);
+        let ns = stamp_ns(stamp);
         let header = mcap::records::MessageHeader { channel_id, sequence, log_time: ns, publish_time: ns };
         let path = self.path.clone();
         let w = self.writer.as_mut().ok_or_else(|| io(&path, "the bag is finished"))?;
         w.write_to_known_channel(&header, &data).map_err(|e| io(&path, e))
-    }
-
-    /// Writes `values` (one per cell, in [0, 1]; NaN unknown) over `grid` as an OccupancyGrid.
-    pub fn grid(&mut self, topic: &str, t: f64, grid: &GridSpace, values: &[f32]) -> Result<(), FormatError> {
-        let m = msg::occupancy_grid(grid, values, t, "map");
-        fn text() -> String {
-            schema(
-                "std_msgs/Header header\nMapMetaData info\nint8[] data\n",
-                &[
-                    HEADER,
-                    TIME,
-                    "MSG: nav_msgs/MapMetaData\nbuiltin_interfaces/Time map_load_time\nfloat32 resolution\nuint32 width\nuint32 height\ngeometry_msgs/Pose origin\n",
-                    POSE,
-                    POINT,
-                    QUATERNION,
-                ],
-            )
-        }
-        self.write(topic, "nav_msgs/msg/OccupancyGrid", text, t, &m)
-    }
-
-    /// Writes a pose as a PoseStamped.
-    pub fn pose(&mut self, topic: &str, t: f64, p: Pose2) -> Result<(), FormatError> {
-        let m = msg::pose_stamped(p, t, "map");
-        self.write(topic, "geometry_msgs/msg/PoseStamped", pose_stamped_text, t, &m)
-    }
-
-    /// Writes a path (poses along it) as a Path.
-    pub fn path(&mut self, topic: &str, t: f64, poses: &[Pose2]) -> Result<(), FormatError> {
-        let m = msg::path(poses, t, "map");
-        fn text() -> String {
-            let ps = format!(
-                "MSG: geometry_msgs/PoseStamped\n{}",
-                pose_stamped_text().split(SEP).next().unwrap_or_default()
-            );
-            schema(
-                "std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n",
-                &[HEADER, TIME, &ps, POSE, POINT, QUATERNION],
-            )
-        }
-        self.write(topic, "nav_msgs/msg/Path", text, t, &m)
     }
 
     /// Finishes the file (its summary and index) and moves it to its name.
@@ -180,6 +131,56 @@ impl Bag {
         let file = w.into_inner().into_inner().map_err(|e| io(&path, e.error()))?;
         file.sync_all().map_err(|e| io(&path, e))?;
         std::fs::rename(&self.tmp, &path).map_err(|e| io(&path, format!("cannot write: {e}")))
+    }
+}
+
+/// A message's stamp as the bag's log and publish time, nanoseconds (0 before the epoch).
+fn stamp_ns(t: &msg::Time) -> u64 {
+    if t.sec < 0 { 0 } else { t.sec as u64 * 1_000_000_000 + t.nanosec as u64 }
+}
+
+fn grid_text() -> String {
+    schema(
+        "std_msgs/Header header\nMapMetaData info\nint8[] data\n",
+        &[
+            HEADER,
+            TIME,
+            "MSG: nav_msgs/MapMetaData\nbuiltin_interfaces/Time map_load_time\nfloat32 resolution\nuint32 width\nuint32 height\ngeometry_msgs/Pose origin\n",
+            POSE,
+            POINT,
+            QUATERNION,
+        ],
+    )
+}
+
+fn path_text() -> String {
+    let ps =
+        format!("MSG: geometry_msgs/PoseStamped\n{}", pose_stamped_text().split(SEP).next().unwrap_or_default());
+    schema("std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n", &[HEADER, TIME, &ps, POSE, POINT, QUATERNION])
+}
+
+fn filter_info_text() -> String {
+    schema(
+        "std_msgs/Header header\nuint8 type\nstring filter_mask_topic\nfloat32 base\nfloat32 multiplier\n",
+        &[HEADER, TIME],
+    )
+}
+
+/// The bag takes the topic tree ([`super::topics::TopicTree`]) as the node's publishers do,
+/// each message logged at its header's stamp.
+impl super::topics::Sink for Bag {
+    type Error = FormatError;
+    fn grid(&mut self, topic: &str, m: &msg::OccupancyGrid) -> Result<(), FormatError> {
+        self.write(topic, "nav_msgs/msg/OccupancyGrid", grid_text, &m.header.stamp, m)
+    }
+    fn pose(&mut self, topic: &str, m: &msg::PoseStamped) -> Result<(), FormatError> {
+        self.write(topic, "geometry_msgs/msg/PoseStamped", pose_stamped_text, &m.header.stamp, m)
+    }
+    fn path(&mut self, topic: &str, m: &msg::Path) -> Result<(), FormatError> {
+        self.write(topic, "nav_msgs/msg/Path", path_text, &m.header.stamp, m)
+    }
+    fn filter_info(&mut self, topic: &str, m: &msg::CostmapFilterInfo) -> Result<(), FormatError> {
+        self.write(topic, "nav2_msgs/msg/CostmapFilterInfo", filter_info_text, &m.header.stamp, m)
     }
 }
 

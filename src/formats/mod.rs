@@ -3,10 +3,15 @@
 //! | file | format |
 //! | --- | --- |
 //! | `geojson.rs` | nav2 route-server graphs (GeoJSON) as topological spaces |
+//! | `bag.rs` | MCAP bags as rosbag2 writes them: a sink of the topic tree |
 //! | `msg.rs` | the ROS 2 messages of bags and of the live node (CDR serde structs) |
+//! | `occupancy.rs` | a grid from `nav_msgs/OccupancyGrid` values |
+//! | `people.rs` | people from `people_msgs/People`, in the global frame |
 //! | `labels.rs` | label images: a 16-bit grey PNG of region ids (room segmentation) |
 //! | `rosmap.rs` | ROS `map_server` / nav2 `map_io` maps: a YAML beside a PGM image; export of any map as one |
+//! | `tf.rs` | a planar TF buffer (`/tf`, `/tf_static`) |
 //! | `tmap.rs` | LCAS topological maps (tmap2 YAML) as topological spaces |
+//! | `topics.rs` | the `/stam` topic tree that bags and the node write |
 //! | `urdf.rs` | a robot's footprint radii from its URDF collision geometry |
 //! | `yaml.rs` | YAML parsing with file:line:column errors |
 //!
@@ -16,8 +21,12 @@ pub mod bag;
 pub mod geojson;
 pub mod labels;
 pub mod msg;
+pub mod occupancy;
+pub mod people;
 pub mod rosmap;
+pub mod tf;
 pub mod tmap;
+pub mod topics;
 pub mod urdf;
 pub mod urdf_model;
 mod yaml;

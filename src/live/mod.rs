@@ -21,11 +21,13 @@
 
 mod anticipate;
 mod drive;
+mod player;
 mod sight;
 mod summary;
 
 pub use anticipate::{Ahead, ConstantVelocity, Horizon, MotionModel, anticipate, predicted_states};
 pub use drive::{Drive, RobotMode};
+pub use player::{MAX_RATE, MAX_TICKS, MIN_RATE, PlayOptions, Player, Schedule, ScheduleError, Step};
 pub use sight::Sight;
 pub use summary::{Figures, RunSummary, band_of};
 

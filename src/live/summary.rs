@@ -65,7 +65,7 @@ pub struct Figures {
     pub goal_band_error_max_m: Option<f64>,
     /// The lowest A_E of β over the run (at or above the selection's threshold: every β was
     /// admissible when it was β).
-    pub lowest_goal_likelihood: Option<f32>,
+    pub lowest_goal_likelihood: Option<f64>,
 }
 
 impl RunSummary {
@@ -124,7 +124,7 @@ impl RunSummary {
             band,
             robot_band_error_m: band.and(mean(&self.robot_errors)),
             goal_band_error_m: band.and(mean(&self.goal_errors)),
-            lowest_goal_likelihood: self.lowest,
+            lowest_goal_likelihood: self.lowest.map(f64::from),
             goal_band_error_max_m: band.and(
                 (!self.goal_errors.is_empty()).then(|| self.goal_errors.iter().copied().fold(0.0, f64::max)),
             ),

@@ -28,8 +28,10 @@
 //! its own maps for its own set.
 
 pub mod assign;
+mod player;
 
 pub use assign::{Assignment, assign, greedy};
+pub use player::{TeamPlayer, TeamStep, closest_goals};
 
 use crate::error::Error;
 use crate::geom::Pose2;

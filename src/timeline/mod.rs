@@ -10,10 +10,16 @@
 //! a keyframe without a heading takes the direction of motion. Before its first and after its
 //! last keyframe the entity is absent, unless the track says `hold` (then it stands at the
 //! first or last keyframe).
+//!
+//! People seen from elsewhere (a tracker on the robot, a script) join the state through
+//! [`Timeline::at_with`]; a [`PeopleTracker`] keeps them between reports, with their history
+//! and a timeout. Every door (the CLI, the ROS 2 node, Python) builds s_E(t) this one way.
 
 mod csv;
+mod tracker;
 
 pub use csv::{parse as parse_tracks_csv, read_tracks_csv};
+pub use tracker::{MOVING, PeopleTracker, Sighting};
 
 use crate::geom::{Point2, Pose2, angle_diff, wrap_angle};
 use crate::state::{Entity, StateError, Task, WorldState};
@@ -268,12 +274,7 @@ impl Timeline {
             }
         }
         for (index, w) in tasks.iter().enumerate() {
-            let (from, to) = (w.from.unwrap_or(f64::NEG_INFINITY), w.to.unwrap_or(f64::INFINITY));
-            let sane = |v: f64| v.is_finite() && v.abs() <= MAX_TIME;
-            let finite = w.from.is_none_or(sane) && w.to.is_none_or(sane);
-            if !finite || from > to {
-                return Err(TimelineError::BadWindow { index, target: w.task.target.clone(), from, to });
-            }
+            let (from, to) = check_window(index, w)?;
             if !w.task.kind.has_entity_target() {
                 continue;
             }
@@ -307,6 +308,22 @@ impl Timeline {
     /// The fixed sensors.
     pub fn sensors(&self) -> &[crate::state::Sensor] {
         &self.sensors
+    }
+
+    /// The entities that stand still (no track), as the world file poses them.
+    pub fn entities_at_rest(&self) -> Vec<Entity> {
+        self.actors.iter().filter(|a| a.track.is_none()).map(|a| a.entity.clone()).collect()
+    }
+
+    /// Replaces the tasks and their windows (a node's `/stam/tasks`). Each window is checked;
+    /// a target need not be in the timeline (people reported to [`Timeline::at_with`] count),
+    /// and a task is active only while its target is present.
+    pub fn set_tasks(&mut self, tasks: Vec<TaskWindow>) -> Result<(), TimelineError> {
+        for (index, w) in tasks.iter().enumerate() {
+            check_window(index, w)?;
+        }
+        self.tasks = tasks;
+        Ok(())
     }
 
     /// The entities.
@@ -375,6 +392,18 @@ impl Timeline {
             .collect();
         Ok(WorldState::new(t, entities, tasks)?.with_sensors(self.sensors.clone()))
     }
+}
+
+/// The bounds of a task window (±∞ where open), checked: finite where given, within
+/// ±[`MAX_TIME`], from ≤ to.
+fn check_window(index: usize, w: &TaskWindow) -> Result<(f64, f64), TimelineError> {
+    let (from, to) = (w.from.unwrap_or(f64::NEG_INFINITY), w.to.unwrap_or(f64::INFINITY));
+    let sane = |v: f64| v.is_finite() && v.abs() <= MAX_TIME;
+    let finite = w.from.is_none_or(sane) && w.to.is_none_or(sane);
+    if !finite || from > to {
+        return Err(TimelineError::BadWindow { index, target: w.task.target.clone(), from, to });
+    }
+    Ok((from, to))
 }
 
 /// Where an entity on `track` was over the last [`ContextFeature::HORIZON`] seconds before `t`,

@@ -860,9 +860,7 @@ impl World {
         index: usize,
         params: crate::team::TeamParams,
     ) -> Result<crate::team::Team<'_>, Error> {
-        let (_, built, cost) = self.spaces.get(index).ok_or_else(|| {
-            Error::Parameter(format!("the world has {} spaces, not {}", self.spaces.len(), index + 1))
-        })?;
+        let (_, built, cost) = self.space_at(index)?;
         crate::team::Team::new(
             built.space(),
             cost,
@@ -871,6 +869,54 @@ impl World {
             self.duties.clone(),
             params,
         )
+    }
+
+    /// The player of the world's robot on space `index` ([`crate::live::Player`]): the loop over
+    /// the world's timeline with its tasks and layers, the robot at its start pose, driving
+    /// `dt` seconds between steps when it drives.
+    pub fn player(
+        &self,
+        index: usize,
+        options: &crate::live::PlayOptions,
+        dt: f64,
+    ) -> Result<crate::live::Player<'_>, Error> {
+        let (_, built, cost) = self.space_at(index)?;
+        crate::live::Player::new(
+            built.space(),
+            cost,
+            self.task_layers.clone(),
+            self.timeline.clone(),
+            options,
+            dt,
+            self.robot,
+        )
+    }
+
+    /// The player of the world's team on space `index` ([`crate::team::TeamPlayer`]).
+    pub fn team_player(
+        &self,
+        index: usize,
+        options: &crate::live::PlayOptions,
+        dt: f64,
+    ) -> Result<crate::team::TeamPlayer<'_>, Error> {
+        let team = self.team(index, crate::team::TeamPlayer::params(options)?)?;
+        let ids = self.team.iter().map(|m| m.id.clone()).collect();
+        crate::team::TeamPlayer::new(
+            team,
+            self.space_at(index)?.1.space(),
+            self.timeline.clone(),
+            ids,
+            self.robot_poses(),
+            options,
+            dt,
+        )
+    }
+
+    /// Space `index`, or an error naming how many there are.
+    fn space_at(&self, index: usize) -> Result<&(String, Built, AreaMap), Error> {
+        self.spaces.get(index).ok_or_else(|| {
+            Error::Parameter(format!("the world has {} spaces, not {}", self.spaces.len(), index + 1))
+        })
     }
 
     /// The start poses of the world's robots, in order.

@@ -177,6 +177,7 @@ macro_rules! say {
 mod experiment;
 mod learn;
 mod map;
+mod output;
 mod play;
 #[cfg(feature = "ros2")]
 mod ros;

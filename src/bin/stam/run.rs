@@ -4,9 +4,8 @@ use crate::{bad, bad_at};
 use anyhow::Result;
 use std::process::ExitCode;
 
-/// One tick's maps, goal and path into the bag: each layer under its own task,
-/// `/stam/<kind>_<target>/affordance/<layer>`, the composed map, gain, β and path under the
-/// primary task's.
+/// One tick's maps, goal and path into the bag, through the topic tree that `stam play` and
+/// the node write ([`stam::formats::topics`]), with every layer under its own task.
 pub(crate) fn write_bag(
     b: &mut stam::formats::bag::Bag,
     w: &stam::world::World,
@@ -14,27 +13,21 @@ pub(crate) fn write_bag(
     primary: &stam::state::Task,
     o: &stam::pipeline::Outcome,
 ) -> Result<()> {
+    use stam::formats::topics::{Changes, Frame, MapsOf, TopicTree};
     let t = w.state.time();
-    let root = stam::ros::task_topic(primary);
-    for (i, (_, m)) in o.layers.iter().enumerate() {
-        let (task, name) = stam::report::layer_task(w, i, primary);
-        b.grid(
-            &format!("{}/affordance/{}", stam::ros::task_topic(task), stam::formats::bag::topic_part(name)),
-            t,
-            g,
-            m,
-        )?;
-    }
-    b.grid(&format!("{root}/composed"), t, g, &o.composed)?;
-    b.grid(&format!("{root}/cost"), t, g, &w.spaces[0].2)?;
-    b.grid(&format!("{root}/gain"), t, g, &o.gain)?;
-    if let Ok(goal) = &o.goal {
-        b.pose(&format!("{root}/goal"), t, goal.pose)?;
-    }
-    if let Some(p) = &o.path {
-        let heading = o.goal.as_ref().ok().map(|g| g.pose.heading);
-        b.path(&format!("{root}/path"), t, &stam::ros::path_poses(g, &p.areas, heading))?;
-    }
+    let mut tree = TopicTree::new("map", true);
+    tree.map(b, t, g, &w.spaces[0].2)?;
+    let frame = Frame {
+        t,
+        task: Some(primary),
+        robot: w.robot,
+        goal: o.goal.as_ref().ok().map(|g| g.pose),
+        path: o.path.as_ref().map(|p| p.areas.as_slice()),
+        config: &w.config,
+        maps: MapsOf::Once(o),
+        changes: Changes::ALL,
+    };
+    tree.tick(b, g, &frame)?;
     Ok(())
 }
 
@@ -196,8 +189,7 @@ pub fn run_world(
         }
     }
     if json {
-        let first = &reports[0];
-        let v = serde_json::json!({ "world": w.name, "time": w.time, "tasks": first["tasks"], "goal": first["goal"], "path": first["path"], "affordances": first["affordances"], "runs": reports });
+        let v = stam::report::WorldRunReport::new(&w, reports.clone());
         say!("{}", serde_json::to_string_pretty(&v)?)?;
     } else {
         say!("world '{}' ({})", w.name, path.display())?;
@@ -223,44 +215,37 @@ pub fn run_world(
             "mean gain",
             "ms"
         )?;
+        use stam::report::GoalReport;
+        let num = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.2}"));
         for r in &reports {
-            let g = &r["goal"];
-            let goal = if g["none"].is_string() {
-                format!("none: {}", g["none"].as_str().unwrap_or_default())
-            } else {
-                format!(
-                    "({:.2}, {:.2}, {:.2})",
-                    g["x"].as_f64().unwrap_or(f64::NAN),
-                    g["y"].as_f64().unwrap_or(f64::NAN),
-                    g["heading"].as_f64().unwrap_or(f64::NAN)
-                )
+            let (goal, to_target) = match &r.goal {
+                GoalReport::None { none } => (format!("none: {none}"), None),
+                GoalReport::Found { x, y, heading, distance_to_target, .. } => {
+                    (format!("({x:.2}, {y:.2}, {heading:.2})"), *distance_to_target)
+                }
             };
-            let num = |v: &serde_json::Value| v.as_f64().map_or("-".to_string(), |x| format!("{x:.2}"));
             say!(
                 "{:<10} {:<12} {:>7} {:>18} {:>10} {:>10} {:>10} {:>9.2}",
-                r["space"].as_str().unwrap_or_default(),
-                r["kind"].as_str().unwrap_or_default(),
-                r["areas"].as_u64().unwrap_or(0),
+                r.space,
+                r.kind,
+                r.areas,
                 goal,
-                num(&g["distance_to_target"]),
-                num(&r["path"]["length"]),
-                num(&r["path"]["mean_gain"]),
-                r["ms"].as_f64().unwrap_or(0.0)
+                num(to_target),
+                num(r.path.as_ref().map(|p| p.length)),
+                num(r.path.as_ref().map(|p| p.mean_gain)),
+                r.ms
             )?;
         }
         if w.state.tasks().len() > 1
-            && let Some(d) = reports[0]["goal"]["distance_to_task_targets"].as_object()
+            && let GoalReport::Found { distance_to_task_targets: d, .. } = &reports[0].goal
         {
             let parts: Vec<String> = w
                 .state
                 .tasks()
                 .iter()
-                .filter_map(|t| d.get(&t.id()).map(|v| (t, v)))
-                .map(|(t, v)| {
-                    format!("{:.2} m from {} ({})", v.as_f64().unwrap_or(f64::NAN), t.target, t.id())
-                })
+                .filter_map(|t| d.get(&t.id()).map(|v| format!("{v:.2} m from {} ({})", t.target, t.id())))
                 .collect();
-            say!("β on '{}' is {}", reports[0]["space"].as_str().unwrap_or_default(), parts.join(", "))?;
+            say!("β on '{}' is {}", reports[0].space, parts.join(", "))?;
         }
         if let Some(dir) = out_dir {
             say!(

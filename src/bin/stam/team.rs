@@ -2,51 +2,13 @@
 
 use crate::bad;
 use anyhow::Result;
-use serde_json::{Value, json};
 use stam::geom::Pose2;
-use stam::live::{LiveParams, RobotMode, RunSummary, band_of};
-use stam::team::{TeamParams, TeamTick};
+use stam::live::{PlayOptions, Schedule};
+use stam::report::{PathReport, SummaryLine, TeamRunReport, TeamTickReport};
+use stam::team::{TeamParams, TeamTick, closest_goals};
 use stam::world::World;
 use std::path::Path;
 use std::process::ExitCode;
-
-/// One team tick as reported: `t`, `reassigned`, `slots` (task ids), `robots` (per robot: `id`,
-/// `slot`, `value`, and the fields of a one-robot tick, [`stam::report::tick`]).
-fn report(w: &World, tick: &TeamTick, areas: usize) -> Value {
-    let robots: Vec<Value> = tick
-        .robots
-        .iter()
-        .enumerate()
-        .map(|(r, t)| {
-            let mut v = stam::report::tick(t, areas);
-            let slot = tick.assignment[r];
-            v["id"] = json!(w.team[r].id);
-            v["slot"] = json!(slot);
-            v["value"] = json!(slot.and_then(|k| tick.values[r][k]));
-            v
-        })
-        .collect();
-    json!({
-        "t": tick.t,
-        "reassigned": tick.reassigned,
-        "slots": tick.slots.iter().map(|s| s.task.id()).collect::<Vec<_>>(),
-        "robots": robots,
-    })
-}
-
-/// The smallest distance between two robots' goals in one tick, metres.
-fn closest_goals(tick: &TeamTick) -> Option<f64> {
-    let goals: Vec<_> =
-        tick.robots.iter().filter_map(|t| t.goal.as_ref().ok().map(|g| g.pose.position())).collect();
-    let mut best: Option<f64> = None;
-    for (i, p) in goals.iter().enumerate() {
-        for q in &goals[..i] {
-            let d = p.dist(*q);
-            best = Some(best.map_or(d, |b| b.min(d)));
-        }
-    }
-    best
-}
 
 /// The team's panel, handed to `f`: the largest A_E over the robots' sets, every robot with
 /// its β and path in its own colour.
@@ -54,6 +16,7 @@ fn with_panel(
     w: &World,
     team: &stam::team::Team,
     tick: &TeamTick,
+    state: &stam::state::WorldState,
     poses: &[Pose2],
     title: &str,
     f: impl FnOnce(&stam::render::Panel) -> Result<()>,
@@ -77,8 +40,7 @@ fn with_panel(
             path: &paths[r],
         })
         .collect();
-    let state = w.timeline.at(tick.t)?;
-    let overlay = stam::render::Overlay { state: Some(&state), team: &marks, ..Default::default() };
+    let overlay = stam::render::Overlay { state: Some(state), team: &marks, ..Default::default() };
     f(&stam::render::Panel {
         title,
         built,
@@ -101,15 +63,21 @@ pub fn run(w: &World, path: &Path, out_dir: Option<&Path>, json: bool) -> Result
         crate::out_dir(dir)?;
         let title = format!("{} — a team of {} at t = {} s ({space_name})", w.name, w.team.len(), w.time);
         let file = dir.join(format!("{}-team.png", w.name));
-        with_panel(w, &team, &tick, &poses, &title, |panel| {
+        with_panel(w, &team, &tick, &w.state, &poses, &title, |panel| {
             Ok(stam::render::draw_panels(&file, &[*panel])?)
         })?;
     }
     if json {
-        let mut v = report(w, &tick, built.space().len());
-        v["world"] = json!(w.name);
-        v["space"] = json!(space_name);
-        v["ms"] = json!(ms);
+        let ids: Vec<String> = w.team.iter().map(|m| m.id.clone()).collect();
+        let mut report = TeamTickReport::of(&ids, &tick, built.space().len(), &poses);
+        // Every robot's path, as a one-robot run gives it.
+        for (r, robot) in report.robots.iter_mut().enumerate() {
+            if let (Some(p), Some(live)) = (&tick.robots[r].path, team.live(r)) {
+                let heading = tick.robots[r].goal.as_ref().ok().map(|g| g.pose.heading);
+                robot.path = Some(PathReport::of(built.space(), p, live.maps().gain(), heading));
+            }
+        }
+        let v = TeamRunReport { world: w.name.clone(), space: space_name.clone(), ms, tick: report };
         say!("{}", serde_json::to_string_pretty(&v)?)?;
         return Ok(ExitCode::SUCCESS);
     }
@@ -143,94 +111,68 @@ pub fn run(w: &World, path: &Path, out_dir: Option<&Path>, json: bool) -> Result
 
 /// What `stam play` asks of a team run.
 pub struct Play<'a> {
-    pub from: f64,
-    pub rate: f64,
-    pub ticks: usize,
-    pub params: LiveParams,
-    pub mode: RobotMode,
+    pub schedule: Schedule,
+    pub options: PlayOptions,
     pub out: Option<&'a Path>,
     pub json: bool,
 }
 
-/// `stam play` on a team world: every robot drives along its own path.
+/// `stam play` on a team world: a loop over the library's team player
+/// ([`stam::team::TeamPlayer`]); every robot drives along its own path.
 pub fn play(w: &World, world_path: &Path, p: Play) -> Result<ExitCode> {
-    let mut team = w.team(0, TeamParams { live: p.params, ..TeamParams::default() }).map_err(bad)?;
+    let s = p.schedule;
+    let mut player = w.team_player(0, &p.options, s.dt()).map_err(bad)?;
     let (space_name, built, _) = &w.spaces[0];
     let space = built.space();
-    let dt = 1.0 / p.rate;
-    let mut poses = w.robot_poses();
-    let mut runs: Vec<RunSummary> = poses.iter().map(|_| RunSummary::new()).collect();
-    let mut bands: Vec<Option<(f64, f64)>> = vec![None; poses.len()];
-    let (mut reassignments, mut closest, mut total_ms) = (0usize, f64::INFINITY, 0.0);
-    let (stem, every, mut anim) = crate::play::animation(p.out, &w.name, built, dt, p.ticks)?;
-    for k in 0..p.ticks {
-        let t = p.from + k as f64 * dt;
-        let state = w.timeline.at(t).map_err(bad)?;
-        let tick = team.tick(&state, &poses)?;
-        reassignments += usize::from(tick.reassigned && k > 0);
-        closest = closest.min(closest_goals(&tick).unwrap_or(f64::INFINITY));
-        for (r, rt) in tick.robots.iter().enumerate() {
-            total_ms += rt.times.total;
-            if let (Some(task), Some(live)) = (&rt.task, team.live(r)) {
-                bands[r] = band_of(live.config(), task).or(bands[r]);
-            }
-            let sub = state.with_tasks(rt.tasks.clone()).map_err(bad)?;
-            runs[r].observe(rt, &sub, poses[r], bands[r]);
-        }
+    let (stem, every, mut anim) = crate::output::animation(p.out, &w.name, built, s.dt(), s.ticks)?;
+    for k in 0..s.ticks {
+        let t = s.time(k);
+        let step = player.step(t)?;
         if p.json {
-            say!("{}", report(w, &tick, space.len()))?;
+            say!("{}", serde_json::to_string(&TeamTickReport::of(player.ids(), &step.tick, space.len(), &step.poses))?)?;
         }
         if let Some(anim) = anim.as_mut()
             && k % every == 0
         {
-            let title = format!("{} — a team of {} at t = {t:.1} s ({space_name})", w.name, poses.len());
-            with_panel(w, &team, &tick, &poses, &title, |panel| Ok(anim.frame(panel)?))?;
-        }
-        if let RobotMode::Drive(d) = p.mode {
-            for (r, rt) in tick.robots.iter().enumerate() {
-                if let (Some(path), Ok(g)) = (&rt.path, &rt.goal) {
-                    poses[r] = d.advance(space, path, poses[r], g.pose.heading, dt);
-                }
-            }
+            let title = format!("{} — a team of {} at t = {t:.1} s ({space_name})", w.name, step.poses.len());
+            with_panel(w, player.team(), &step.tick, &step.state, &step.poses, &title, |panel| {
+                Ok(anim.frame(panel)?)
+            })?;
         }
     }
     if let Some(anim) = anim {
         anim.finish()?;
     }
-    let figures: Vec<_> = runs.iter().zip(&bands).map(|(r, b)| r.figures(*b)).collect();
+    let figures = player.figures();
     if p.json {
-        let robots: Vec<Value> =
-            figures.iter().zip(&w.team).map(|(f, m)| json!({ "id": m.id, "figures": f })).collect();
-        let closest = closest.is_finite().then_some(closest);
-        say!(
-            "{}",
-            json!({ "summary": { "robots": robots, "reassignments": reassignments, "closest_goals_m": closest } })
-        )?;
+        say!("{}", serde_json::to_string(&SummaryLine::new(&figures))?)?;
         return Ok(ExitCode::SUCCESS);
     }
     say!(
-        "{}: {} ticks from t = {} s at {} Hz on '{space_name}', a team of {}: {reassignments} reassignments, mean tick {:.2} ms per robot",
+        "{}: {} ticks from t = {} s at {} Hz on '{space_name}', a team of {}: {} reassignments, mean tick {:.2} ms per robot",
         world_path.display(),
-        p.ticks,
-        p.from,
-        p.rate,
-        poses.len(),
-        total_ms / (p.ticks * poses.len()) as f64
+        s.ticks,
+        s.from,
+        s.rate,
+        w.team.len(),
+        figures.reassignments,
+        player.mean_tick_ms()
     )?;
-    for (f, m) in figures.iter().zip(&w.team) {
+    for r in &figures.robots {
+        let f = &r.figures;
         let band = match (f.band, f.robot_band_error_m) {
             (Some((lo, hi)), Some(e)) => format!("; band {lo}–{hi} m: {e:.2} m outside it on average"),
             _ => String::new(),
         };
         say!(
             "  {}: a goal in {} ticks, {:.1} goal switches per minute, a β lasts {:.2} s{band}",
-            m.id,
+            r.id,
             f.ticks_with_goal,
             f.switches_per_minute,
             f.mean_goal_lifetime_s
         )?;
     }
-    if closest.is_finite() {
+    if let Some(closest) = figures.closest_goals_m {
         say!("closest two goals over the run: {closest:.2} m apart")?;
     }
     if let Some(s) = &stem {
