@@ -96,7 +96,8 @@ pub fn library(data: &[u8]) {
 /// transforms in CDR, through the conversions `stam ros` applies to them.
 pub fn ros_wire(data: &[u8]) {
     use stam::formats::msg;
-    use stam::ros::{PeopleTracker, TfBuffer, grid_from_msg};
+    use stam::formats::{occupancy::grid_from_msg, people::sightings, tf::TfBuffer};
+    use stam::timeline::PeopleTracker;
     let Some((&first, bytes)) = data.split_first() else { return };
     let mut tf = TfBuffer::new();
     match first % 3 {
@@ -110,7 +111,9 @@ pub fn ros_wire(data: &[u8]) {
         1 => {
             if let Ok(m) = msg::from_cdr::<msg::People>(bytes) {
                 let mut people = PeopleTracker::new(1.0);
-                let _ = people.update(&m, &tf, "map", 0.0);
+                for s in sightings(&m, &tf, "map").0 {
+                    people.report(s, 0.0);
+                }
                 let _ = people.present(0.5);
             }
         }

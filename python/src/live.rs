@@ -8,10 +8,10 @@ use crate::world::{World, map_array, space_index, to_py};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use stam::geom::{Point2, Pose2};
-use stam::live::{Drive, LiveParams, RobotMode};
-use stam::state::{Entity, EntityKind};
-use std::collections::HashMap;
+use stam::geom::Point2;
+use stam::live::{Drive, PlayOptions, RobotMode, Schedule};
+use stam::report::TickReport;
+use stam::timeline::Sighting;
 use std::sync::Arc;
 
 /// What the loop borrows: the world and which of its spaces it runs on.
@@ -20,36 +20,29 @@ struct Owner {
     index: usize,
 }
 
-type LiveOf<'a> = stam::live::Live<'a>;
+type PlayerOf<'a> = stam::live::Player<'a>;
 
 self_cell::self_cell!(
-    /// The world and the live loop over one of its spaces, in one value.
-    struct LiveCell {
+    /// The world and the player over one of its spaces, in one value.
+    struct PlayerCell {
         owner: Owner,
         #[not_covariant]
-        dependent: LiveOf,
+        dependent: PlayerOf,
     }
 );
 
 /// The live loop over a world: A_E, β and the path kept up to date tick after tick, maps
-/// re-evaluated only where the world changed.
+/// re-evaluated only where the world changed. A loop over the library's player
+/// ([`stam::live::Player`]), as `stam play` and the ROS 2 node are.
 #[pyclass(module = "stam")]
 pub struct Live {
-    cell: LiveCell,
-    rate: f64,
-    from: f64,
+    cell: PlayerCell,
+    schedule: Schedule,
     ticks: usize,
-    robot: Pose2,
-    mode: RobotMode,
-    /// Positions of people reported to `tick`, the last [`HORIZON`] seconds, oldest first.
-    history: HashMap<String, Vec<(f64, Point2)>>,
 }
 
-/// How far back a reported person's positions are kept (the learned context's horizon).
-const HORIZON: f64 = stam::learn::ContextFeature::HORIZON;
-
 /// People as given to `tick`: `{"alice": (x, y, heading) or (x, y, heading, vx, vy)}`.
-fn people(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Entity>> {
+fn people(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Sighting>> {
     let d = obj
         .cast::<PyDict>()
         .map_err(|_| PyTypeError::new_err("people must be a dict {id: (x, y, heading[, vx, vy])}"))?;
@@ -58,9 +51,9 @@ fn people(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Entity>> {
         let id: String =
             k.extract().map_err(|_| PyTypeError::new_err("people's keys must be strings (the ids)"))?;
         let (p, _) = arrays::floats(&v, &format!("people['{id}']"), 1)?;
-        let (pose, vel) = match p.as_slice() {
-            [x, y, h] => (Pose2::new(*x, *y, *h), Point2::default()),
-            [x, y, h, vx, vy] => (Pose2::new(*x, *y, *h), Point2::new(*vx, *vy)),
+        let (position, heading, velocity) = match p.as_slice() {
+            [x, y, h] => (Point2::new(*x, *y), *h, Point2::default()),
+            [x, y, h, vx, vy] => (Point2::new(*x, *y), *h, Point2::new(*vx, *vy)),
             _ => {
                 return Err(PyValueError::new_err(format!(
                     "people['{id}'] must be (x, y, heading) or (x, y, heading, vx, vy), got {} values",
@@ -68,7 +61,7 @@ fn people(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Entity>> {
                 )));
             }
         };
-        out.push(Entity::new(id, EntityKind::Person, pose).moving(vel));
+        out.push(Sighting { id, position, velocity, heading: Some(heading), tags: Vec::new() });
     }
     Ok(out)
 }
@@ -98,15 +91,9 @@ impl Live {
         start: Option<f64>,
     ) -> PyResult<Self> {
         crate::world::one_robot(&world.world)?;
-        if !(1e-3..=1e3).contains(&rate) {
-            return Err(PyValueError::new_err(format!(
-                "rate must be in [0.001, 1000] ticks per second, got {rate}"
-            )));
-        }
-        let drive = Drive { speed, ..Drive::default() };
-        drive.validate().map_err(stam_err)?;
+        Schedule::check_rate(rate).map_err(|e| PyValueError::new_err(e.to_string()))?;
         let mode = match robot {
-            "drive" => RobotMode::Drive(drive),
+            "drive" => RobotMode::Drive(Drive { speed, ..Drive::default() }),
             "fixed" => RobotMode::Fixed,
             other => {
                 return Err(PyValueError::new_err(format!(
@@ -114,27 +101,23 @@ impl Live {
                 )));
             }
         };
-        let robot_speed = matches!(mode, RobotMode::Drive(_)).then_some(speed);
-        let horizon = stam::live::Horizon { seconds: horizon, robot_speed, ..Default::default() };
-        let params = LiveParams { switch_margin: margin, full, horizon, ..LiveParams::default() };
-        params.validate().map_err(stam_err)?;
+        let options = PlayOptions { mode, switch_margin: margin, full, horizon, robot_speed: None };
+        options.live_params().map_err(stam_err)?;
         let index = space_index(&world.world, space)?;
         let from = arrays::finite("start", start.unwrap_or(world.world.time))?;
+        let schedule = Schedule { from, to: from, rate, ticks: 0 };
         let owner = Owner { world: world.world.clone(), index };
-        let cell = LiveCell::try_new(owner, |o| {
-            let (_, built, cost) = &o.world.spaces[o.index];
-            stam::live::Live::with_tasks(built.space(), cost, o.world.task_layers.clone(), params)
-        })
-        .map_err(stam_err)?;
-        Ok(Self { cell, rate, from, ticks: 0, robot: world.world.robot, mode, history: HashMap::new() })
+        let cell = PlayerCell::try_new(owner, |o| o.world.player(o.index, &options, schedule.dt()))
+            .map_err(stam_err)?;
+        Ok(Self { cell, schedule, ticks: 0 })
     }
 
     /// One tick at time `t` (default: the start plus one step per tick so far). The state is
     /// the world's at t with `people` ({id: (x, y, heading[, vx, vy])}) replacing the world's
     /// entities of the same id or joining them; `robot` (x, y, heading) replaces the robot's
-    /// pose. Returns the tick as one line of `stam play --json` (t, task, tasks, goal, reason,
-    /// goal_changed, path_length, replanned, …, ms); with `maps=True` also "maps": {"composed":
-    /// A_E, "gain": m} as float32 arrays.
+    /// pose. Returns the tick as one line of `stam play --json` (schema, t, task, tasks, goal,
+    /// reason, goal_changed, path_length, replanned, …, robot, ms); with `maps=True` also
+    /// "maps": {"composed": A_E, "gain": m} as float32 arrays.
     #[pyo3(signature = (t = None, people = None, robot = None, maps = false))]
     fn tick<'py>(
         &mut self,
@@ -145,50 +128,38 @@ impl Live {
         maps: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         // As `stam play` steps: from + k·dt with dt = 1 / rate, to the last bit.
-        let t = t.unwrap_or(self.from + self.ticks as f64 * (1.0 / self.rate));
+        let t = t.unwrap_or(self.schedule.time(self.ticks));
         if !(t.is_finite() && t.abs() <= stam::timeline::MAX_TIME) {
             return Err(PyValueError::new_err(format!("t must be finite and within ±1e12 s, got {t}")));
         }
-        if let Some(r) = robot {
-            let p = arrays::pose("robot", r)?;
-            self.robot = p;
-        }
-        let mut reported = match people {
+        let robot = robot.map(|r| arrays::pose("robot", r)).transpose()?;
+        let reported = match people {
             Some(p) => self::people(p)?,
             None => Vec::new(),
         };
-        for e in &mut reported {
-            let h = self.history.entry(e.id.clone()).or_default();
-            h.retain(|(then, _)| *then < t && t - *then <= HORIZON);
-            e.history = h.clone();
-            h.push((t, e.pose.position()));
-        }
-        let robot = self.robot;
-        let (mode, dt) = (self.mode, 1.0 / self.rate);
         let cell = &mut self.cell;
-        let (record, next) = py.detach(|| {
-            cell.with_dependent_mut(|owner, live| {
-                let state = owner.world.timeline.at_with(t, &reported).map_err(stam_err)?;
-                let space = owner.world.spaces[owner.index].1.space();
-                let tick = live.tick(&state, robot).map_err(stam_err)?;
-                let record = stam::report::tick(&tick, space.len());
-                let next = match (mode, &tick.path, &tick.goal) {
-                    (RobotMode::Drive(d), Some(p), Ok(g)) => d.advance(space, p, robot, g.pose.heading, dt),
-                    _ => robot,
-                };
-                Ok::<_, PyErr>((record, next))
+        let record = py.detach(|| {
+            cell.with_dependent_mut(|_, player| {
+                if let Some(r) = robot {
+                    player.set_robot(r);
+                }
+                for s in reported {
+                    player.report(s, t);
+                }
+                let step = player.step(t).map_err(stam_err)?;
+                let report = TickReport::of(&step.tick, player.space().len(), step.robot);
+                serde_json::to_value(report).map_err(|e| stam_err(e.to_string()))
             })
         })?;
-        self.robot = next;
         self.ticks += 1;
         let out = to_py(py, &record)?;
         if maps {
             // One copy each, from the loop's own maps into numpy.
-            let d = self.cell.with_dependent(|o, live| -> PyResult<Bound<'py, PyDict>> {
+            let d = self.cell.with_dependent(|o, player| -> PyResult<Bound<'py, PyDict>> {
                 let built = &o.world.spaces[o.index].1;
                 let d = PyDict::new(py);
-                d.set_item("composed", map_array(py, built, live.maps().composed())?)?;
-                d.set_item("gain", map_array(py, built, live.maps().gain())?)?;
+                d.set_item("composed", map_array(py, built, player.live().maps().composed())?)?;
+                d.set_item("gain", map_array(py, built, player.live().maps().gain())?)?;
                 Ok(d)
             })?;
             out.set_item("maps", d)?;
@@ -199,7 +170,8 @@ impl Live {
     /// The robot's pose (x, y, heading): where the last tick left it.
     #[getter]
     fn robot(&self) -> (f64, f64, f64) {
-        (self.robot.x, self.robot.y, self.robot.heading)
+        let r = self.cell.with_dependent(|_, p| p.robot());
+        (r.x, r.y, r.heading)
     }
     /// Ticks so far.
     #[getter]
@@ -210,7 +182,7 @@ impl Live {
         let o = self.cell.borrow_owner();
         format!(
             "Live(world '{}', space '{}', {} Hz, {} ticks so far)",
-            o.world.name, o.world.spaces[o.index].0, self.rate, self.ticks
+            o.world.name, o.world.spaces[o.index].0, self.schedule.rate, self.ticks
         )
     }
 }

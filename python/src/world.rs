@@ -6,6 +6,7 @@ use crate::grid::Grid;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::{PyIndexError, PyKeyError};
 use pyo3::prelude::*;
+use stam::report::GoalReport;
 use pyo3::types::{PyDict, PyList};
 use stam::world::Built;
 use std::sync::Arc;
@@ -167,11 +168,11 @@ impl World {
     /// target, primary, layers, layers_from).
     #[getter]
     fn tasks<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let v = match self.world.state.primary() {
-            Some(p) => serde_json::Value::Array(stam::report::tasks(&self.world, p)),
-            None => serde_json::Value::Array(Vec::new()),
+        let tasks = match self.world.state.primary() {
+            Some(p) => stam::report::tasks(&self.world, p),
+            None => Vec::new(),
         };
-        to_py(py, &v)
+        to_py(py, &serde_json::to_value(tasks).map_err(|e| stam_err(e.to_string()))?)
     }
 
     /// One tick of the whole set τ(t) at `time` (default: the world's) on one space (index or
@@ -216,7 +217,7 @@ impl World {
 pub struct RunResult {
     world: Arc<stam::world::World>,
     index: usize,
-    report: serde_json::Value,
+    report: stam::report::RunReport,
     outcome: stam::pipeline::Outcome,
 }
 
@@ -226,13 +227,18 @@ impl RunResult {
     /// distance_to_task_targets), or None when no area affords the task (see `reason`).
     #[getter]
     fn goal<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
-        let g = &self.report["goal"];
-        if g.get("none").is_some() { Ok(None) } else { to_py(py, g).map(Some) }
+        match &self.report.goal {
+            GoalReport::None { .. } => Ok(None),
+            g => to_py(py, &serde_json::to_value(g).map_err(|e| stam_err(e.to_string()))?).map(Some),
+        }
     }
     /// Why there is no goal, or None.
     #[getter]
     fn reason(&self) -> Option<String> {
-        self.report["goal"].get("none").and_then(|v| v.as_str()).map(String::from)
+        match &self.report.goal {
+            GoalReport::None { none } => Some(none.clone()),
+            GoalReport::Found { .. } => None,
+        }
     }
     /// The path to β: an (N, 2) float64 array of area centres in metres, or None.
     #[getter]
@@ -318,13 +324,12 @@ impl RunResult {
     }
     /// The tick as `stam run --json` reports it for this space (one entry of its `runs`).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_py(py, &self.report)
+        to_py(py, &serde_json::to_value(&self.report).map_err(|e| stam_err(e.to_string()))?)
     }
     fn __repr__(&self) -> String {
-        let g = &self.report["goal"];
-        let goal = match (g["x"].as_f64(), g["y"].as_f64()) {
-            (Some(x), Some(y)) => format!("goal ({x:.2}, {y:.2})"),
-            _ => format!("no goal: {}", g["none"].as_str().unwrap_or("")),
+        let goal = match &self.report.goal {
+            GoalReport::Found { x, y, .. } => format!("goal ({x:.2}, {y:.2})"),
+            GoalReport::None { none } => format!("no goal: {none}"),
         };
         format!(
             "RunResult(world '{}', space '{}', t = {} s, {goal}, {} maps)",

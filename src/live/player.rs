@@ -267,6 +267,17 @@ impl<'a> Player<'a> {
         self
     }
 
+    /// The player with the people `people` already reported (a node's, kept across maps).
+    pub fn with_people(mut self, people: PeopleTracker) -> Self {
+        self.people = people;
+        self
+    }
+
+    /// The people reported so far, to carry over to another player.
+    pub fn into_people(self) -> PeopleTracker {
+        self.people
+    }
+
     /// A person seen at `now` ([`PeopleTracker::report`]); false when the report is older
     /// than the person's last one.
     pub fn report(&mut self, s: Sighting, now: f64) -> bool {

@@ -283,7 +283,7 @@ fn goals_chosen_ahead_switch_less_and_stay_admissible() {
     assert!((ahead.goal_switches as f64) <= 0.5 * now.goal_switches as f64, "{ahead:?} against {now:?}");
     assert!(ahead.mean_goal_lifetime_s > 1.5 * now.mean_goal_lifetime_s);
     assert_eq!(ahead.ticks_with_goal, now.ticks_with_goal);
-    assert!(ahead.lowest_goal_likelihood >= Some(config.select.threshold));
+    assert!(ahead.lowest_goal_likelihood >= Some(config.select.threshold as f64));
     let (r_now, r_ahead) = (now.robot_band_error_m.unwrap(), ahead.robot_band_error_m.unwrap());
     assert!(r_ahead <= r_now + 0.1, "robot {r_ahead} against {r_now}");
     // Knowing the robot's speed (as `stam play` does): as few switches, the robot no farther
@@ -299,7 +299,7 @@ fn goals_chosen_ahead_switch_less_and_stay_admissible() {
     }
     assert!((timed.goal_switches as f64) <= 0.5 * now.goal_switches as f64, "{timed:?}");
     assert!(timed.robot_band_error_m.unwrap() <= r_now, "{timed:?} against {now:?}");
-    assert!(timed.lowest_goal_likelihood >= Some(config.select.threshold));
+    assert!(timed.lowest_goal_likelihood >= Some(config.select.threshold as f64));
     // Off is the loop without a horizon: the same β, tick for tick, as before horizons existed
     // (the defaults of LiveParams).
     assert!(!LiveParams::default().horizon.is_on());

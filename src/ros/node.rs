@@ -8,27 +8,29 @@
 //! | `/tf` in, `/tf_static` in | `tf2_msgs/msg/TFMessage` | best effort; reliable, transient local | the robot's pose: global frame → … → base frame |
 //! | `/stam/tasks` in | `std_msgs/msg/String` | reliable | τ(t) in the world's RON syntax; a bad list is logged, the previous one kept |
 //! | `/clock` in (`--use-sim-time`) | `rosgraph_msgs/msg/Clock` | best effort | the time |
-//! | `/stam/<kind>_<target>/composed`, `…/gain` out | `nav_msgs/msg/OccupancyGrid` | reliable, transient local, depth 1 | A_E of the set and m, when they change |
-//! | `/stam/<kind>_<target>/affordance/<layer>` out (`layers`) | `nav_msgs/msg/OccupancyGrid` | the same | each A_E^i, under its own task |
-//! | `/stam/cost` out | `nav_msgs/msg/OccupancyGrid` | the same | the cost map, once per map |
-//! | `/stam/keepout_mask` out | `nav_msgs/msg/OccupancyGrid` | the same | 100 where a constraint crops, 0 elsewhere |
-//! | `/stam/costmap_filter_info` out | `nav2_msgs/msg/CostmapFilterInfo` | the same | type 0 (keepout), base 0, multiplier 1, naming the mask |
-//! | `/stam/<kind>_<target>/goal` out | `geometry_msgs/msg/PoseStamped` | the same | β, when it changes |
-//! | `/stam/<kind>_<target>/path` out | `nav_msgs/msg/Path` | the same | the path, its last pose facing as β |
+//! | the `/stam` tree out ([`crate::formats::topics`]) | as there | reliable, transient local, depth 1 | what `stam play --bag` records, on the same changes |
 //! | `--goal-topic` out (off) | `geometry_msgs/msg/PoseStamped` | reliable, volatile | β when it changes, for nav2's `bt_navigator` (`/goal_pose`) |
 //!
-//! A tick runs when people arrive (at most twice per `rate` period) and at `rate` otherwise;
-//! between ticks the node sleeps in `poll`, so it costs nothing when nothing happens.
+//! s_E(t) is the world's timeline at t with the people the tracker reported
+//! ([`crate::live::Player`], as in `stam play` and Python): places as task targets, fixed
+//! sensors, history and the world's own tracks behave the same through every door.
+//!
+//! On the wall clock a tick runs when people arrive (at most twice per `rate` period) and at
+//! `rate` otherwise. With `--use-sim-time` the ticks follow `/clock`, as a ROS timer does: a
+//! tick when the simulated time has moved on by a period since the last one, with what arrived
+//! before that clock message. Between ticks the node sleeps in `poll`, so it costs nothing when
+//! nothing happens.
 
-use super::{PeopleTracker, TfBuffer, grid_from_msg, path_poses, state_at, task_topic};
 use crate::costmap::costmap;
-use crate::formats::bag::topic_part;
 use crate::formats::msg::{self, Clock, CostmapFilterInfo, OccupancyGrid, People, StringMsg, TfMessage};
-use crate::live::{Live, LiveParams, Tick};
+use crate::formats::occupancy::grid_from_msg;
+use crate::formats::people::sightings;
+use crate::formats::tf::TfBuffer;
+use crate::formats::topics::{Sink, TopicTree};
+use crate::live::{PlayOptions, Player, RobotMode, Step};
 use crate::space::{GridSpace, Space};
-use crate::state::Task;
 use crate::tasks::TaskLayers;
-use crate::timeline::TaskWindow;
+use crate::timeline::{PeopleTracker, Sighting, TaskWindow};
 use crate::world::{Built, World};
 use ros2_client::dds::rustdds::mio1::{Events, Interest, Poll, Token};
 use ros2_client::{
@@ -85,8 +87,9 @@ pub struct NodeParams {
     pub person_timeout: f64,
     /// Publish every A_E^i too (one grid per layer and tick it changes).
     pub layers: bool,
-    /// The live loop's parameters.
-    pub live: LiveParams,
+    /// The loop's options: δ, the horizon and the robot's speed for it. The robot does not
+    /// drive here (its pose comes from TF): the mode is [`RobotMode::Fixed`].
+    pub play: PlayOptions,
 }
 
 impl Default for NodeParams {
@@ -104,7 +107,7 @@ impl Default for NodeParams {
             use_sim_time: false,
             person_timeout: 1.0,
             layers: false,
-            live: LiveParams::default(),
+            play: PlayOptions { mode: RobotMode::Fixed, ..PlayOptions::default() },
         }
     }
 }
@@ -142,7 +145,10 @@ impl NodeParams {
         }
         NodeName::new("/", &self.name)
             .map_err(|e| RosError::Parameter(format!("node name '{}': {e:?}", self.name)))?;
-        self.live.validate().map_err(|e| RosError::Parameter(e.to_string()))
+        if self.play.mode != RobotMode::Fixed {
+            return bad("the node's robot drives under its own stack: the mode must be Fixed".into());
+        }
+        self.play.live_params().map(|_| ()).map_err(|e| RosError::Parameter(e.to_string()))
     }
 }
 
@@ -224,11 +230,14 @@ fn subscribe<T: 'static>(
 /// Everything the node received and keeps between ticks.
 struct Received {
     tf: TfBuffer,
-    people: PeopleTracker,
-    windows: Vec<TaskWindow>,
-    new_tasks: Option<TaskLayers>,
+    /// People seen since the last tick, with when they arrived.
+    people: Vec<(Sighting, f64)>,
+    /// Tasks received on `/stam/tasks`, to hand to the player.
+    new_tasks: Option<(Vec<TaskWindow>, TaskLayers)>,
     new_map: Option<GridSpace>,
     clock: Option<f64>,
+    /// A `/clock` message arrived since the last tick.
+    clock_arrived: bool,
     people_arrived: bool,
 }
 
@@ -241,13 +250,13 @@ fn now(p: &NodeParams, r: &Received) -> f64 {
     }
 }
 
-/// Runs the node until `stop` is set or the duration ends. `on_tick` sees every tick (for
+/// Runs the node until `stop` is set or the duration ends. `on_tick` sees every step (for
 /// `--json`); `log` every line the node has to say (stderr in the CLI).
 pub fn run(
     world: &World,
     p: &NodeParams,
     stop: &AtomicBool,
-    on_tick: &mut dyn FnMut(&Tick, &[Task]),
+    on_tick: &mut dyn FnMut(&Step),
     log: &mut dyn FnMut(&str),
 ) -> Result<Summary, RosError> {
     p.validate()?;
@@ -270,20 +279,16 @@ pub fn run(
     };
     let mut poll = Poll::new().map_err(dds)?;
     inputs.register(&poll)?;
-    let mut grids: Outputs<OccupancyGrid> = Outputs::new("nav_msgs", "OccupancyGrid");
-    let mut poses: Outputs<msg::PoseStamped> = Outputs::new("geometry_msgs", "PoseStamped");
-    let mut paths: Outputs<msg::Path> = Outputs::new("nav_msgs", "Path");
-    let mut infos: Outputs<CostmapFilterInfo> = Outputs::new("nav2_msgs", "CostmapFilterInfo");
+    let mut out = Publishers::new();
     let mut received = Received {
         tf: TfBuffer::new(),
-        people: PeopleTracker::new(p.person_timeout),
-        windows: world.timeline.tasks().to_vec(),
+        people: Vec::new(),
         new_tasks: None,
         new_map: None,
         clock: None,
+        clock_arrived: false,
         people_arrived: false,
     };
-    let still: Vec<_> = world.state.entities().to_vec();
     let mut summary = Summary::default();
     let started = Instant::now();
     let period = Duration::from_secs_f64(1.0 / p.rate);
@@ -297,9 +302,11 @@ pub fn run(
             None
         }
     };
-    let mut task_layers = world.task_layers.clone();
-    let mut events = Events::with_capacity(16);
+    // What outlives a map: the tasks received, the people seen, where the robot was.
+    let mut tasks: Option<(Vec<TaskWindow>, TaskLayers)> = None;
+    let mut people = PeopleTracker::seeded(p.person_timeout, &world.timeline.entities_at_rest());
     let mut robot = world.robot;
+    let mut events = Events::with_capacity(16);
     let mut warned: HashMap<String, Instant> = HashMap::new();
     // A line at most every 5 s per kind of trouble.
     let mut warn = |key: &str, text: String, log: &mut dyn FnMut(&str)| {
@@ -323,29 +330,25 @@ pub fn run(
             }
         }
         let Some((grid, cost)) = current.as_ref() else { continue };
-        let t = now(p, &received);
-        let stamp = |t: f64| t;
-        if let Err(e) = grids.publish(
-            &mut node,
-            "/stam/cost",
-            &qos_latched(),
-            msg::occupancy_grid(grid, cost, stamp(t), &p.global_frame),
-        ) {
-            log(&e);
+        let mut tree = TopicTree::new(p.global_frame.clone(), p.layers);
+        if let Err(e) = tree.map(&mut out.on(&mut node, log), now(p, &received), grid, cost) {
+            match e {}
         }
-        let info = CostmapFilterInfo {
-            header: msg::Header { stamp: msg::Time::from_seconds(t), frame_id: p.global_frame.clone() },
-            filter_type: 0,
-            filter_mask_topic: "/stam/keepout_mask".into(),
-            base: 0.0,
-            multiplier: 1.0,
-        };
-        if let Err(e) = infos.publish(&mut node, "/stam/costmap_filter_info", &qos_latched(), info) {
-            log(&e);
+        let mut player = Player::new(
+            grid,
+            cost,
+            world.task_layers.clone(),
+            world.timeline.clone(),
+            &p.play,
+            1.0 / p.rate,
+            robot,
+        )?
+        .with_people(std::mem::replace(&mut people, PeopleTracker::new(p.person_timeout)));
+        if let Some((windows, layers)) = tasks.clone() {
+            player.set_tasks(windows, layers)?;
         }
-        let mut live = Live::with_tasks(grid, cost, task_layers.clone(), p.live)?;
         let mut first = true;
-        let mut last_tick: Option<Instant> = None;
+        let (mut last_tick, mut last_sim): (Option<Instant>, Option<f64>) = (None, None);
         loop {
             if stop.load(Ordering::Relaxed) || over(&started) {
                 return Ok(summary);
@@ -354,57 +357,135 @@ pub fn run(
             let due = last_tick.map_or(Duration::ZERO, |l| period.saturating_sub(l.elapsed()));
             poll.poll(&mut events, Some(due.min(Duration::from_millis(100)))).map_err(dds)?;
             inputs.drain(world, p, &mut received, &mut summary, log);
+            for (s, at) in received.people.drain(..) {
+                player.report(s, at);
+            }
             if let Some(g) = received.new_map.take() {
+                robot = player.robot();
+                people = player.into_people();
                 let cost = costmap(&g, &world.inflation).to_vec();
                 current = Some((g, cost));
                 continue 'maps;
             }
-            if let Some(tl) = received.new_tasks.take() {
-                task_layers = tl.clone();
-                live.set_tasks(tl)?;
+            if let Some((windows, layers)) = received.new_tasks.take() {
+                player.set_tasks(windows.clone(), layers.clone())?;
+                tasks = Some((windows, layers));
+                first = true;
             }
-            let elapsed = last_tick.map_or(Duration::MAX, |l| l.elapsed());
-            let people_now = received.people_arrived && elapsed >= period / 2;
-            if !(people_now || elapsed >= period) {
+            let t = now(p, &received);
+            let due = if p.use_sim_time {
+                // As a ROS timer on sim time: a period of simulated time since the last tick.
+                let moved = last_sim.is_none_or(|l| t >= l + 1.0 / p.rate - 1e-9);
+                std::mem::take(&mut received.clock_arrived) && moved
+            } else {
+                let elapsed = last_tick.map_or(Duration::MAX, |l| l.elapsed());
+                (received.people_arrived && elapsed >= period / 2) || elapsed >= period
+            };
+            if !due {
                 continue;
             }
             received.people_arrived = false;
             last_tick = Some(Instant::now());
-            let t = now(p, &received);
+            last_sim = Some(t);
             match received.tf.lookup(&p.global_frame, &p.base_frame) {
-                Ok(pose) => robot = pose,
-                Err(e) => warn("tf", format!("robot pose: {e}; using ({:.2}, {:.2})", robot.x, robot.y), log),
-            }
-            let state = match state_at(&still, &received.people, &received.windows, t) {
-                Ok(s) => s,
+                Ok(pose) => player.set_robot(pose),
                 Err(e) => {
-                    warn("state", format!("world state at t = {t:.3}: {e}"), log);
-                    continue;
+                    let at = player.robot();
+                    warn("tf", format!("robot pose: {e}; using ({:.2}, {:.2})", at.x, at.y), log)
+                }
+            }
+            let at = player.robot();
+            if grid.locate(at.position()).is_none() {
+                warn("off-map", format!("robot at ({:.2}, {:.2}) is off the map", at.x, at.y), log);
+            }
+            // β goes out to the navigator the moment it is chosen; the tree follows the tick.
+            let step = {
+                let (node, goals) = (&mut node, &mut out.poses);
+                let mut send = |goal: &Result<crate::select::Goal, crate::select::NoGoal>, changed: bool| {
+                    if let (Ok(g), Some(topic), true) = (goal, &p.goal_topic, changed || first) {
+                        let m = msg::pose_stamped(g.pose, t, &p.global_frame);
+                        if let Err(e) = goals.publish(node, topic, &qos_reliable(), m) {
+                            log(&e);
+                        }
+                    }
+                };
+                match player.step_with(t, &mut send) {
+                    Ok(s) => s,
+                    Err(crate::Error::Timeline(e)) => {
+                        warn("state", format!("world state at t = {t:.3}: {e}"), log);
+                        continue;
+                    }
+                    Err(e) => return Err(e.into()),
                 }
             };
-            if grid.locate(robot.position()).is_none() {
-                warn("off-map", format!("robot at ({:.2}, {:.2}) is off the map", robot.x, robot.y), log);
-            }
-            // β goes out the moment it is chosen; the path and the maps follow the tick.
-            let mut sent = false;
-            let tick = live.tick_with(&state, robot, &mut |goal, changed| {
-                if let (Ok(g), Some(task)) = (goal, state.primary())
-                    && (changed || first)
-                {
-                    publish_goal(&mut node, p, &mut poses, task, g.pose, t, log);
-                    sent = true;
-                }
-            })?;
             summary.ticks += 1;
-            summary.goals += usize::from(tick.goal.is_ok());
-            summary.goal_changes += usize::from(tick.goal_changed && tick.goal.is_ok());
-            on_tick(&tick, state.tasks());
-            if !sent && let (Ok(g), Some(task), true) = (&tick.goal, &tick.task, tick.goal_changed || first) {
-                publish_goal(&mut node, p, &mut poses, task, g.pose, t, log);
+            summary.goals += usize::from(step.tick.goal.is_ok());
+            summary.goal_changes += usize::from(step.tick.goal_changed && step.tick.goal.is_ok());
+            on_tick(&step);
+            if let Err(e) = tree.tick(&mut out.on(&mut node, log), grid, &step.frame(player.live())) {
+                match e {}
             }
-            publish_tick(&mut node, p, grid, &live, &tick, t, first, &mut grids, &mut paths, log);
             first = false;
         }
+    }
+}
+
+/// The node's publishers, created on first use, one per topic.
+struct Publishers {
+    grids: Outputs<OccupancyGrid>,
+    poses: Outputs<msg::PoseStamped>,
+    paths: Outputs<msg::Path>,
+    infos: Outputs<CostmapFilterInfo>,
+}
+
+impl Publishers {
+    fn new() -> Self {
+        Self {
+            grids: Outputs::new("nav_msgs", "OccupancyGrid"),
+            poses: Outputs::new("geometry_msgs", "PoseStamped"),
+            paths: Outputs::new("nav_msgs", "Path"),
+            infos: Outputs::new("nav2_msgs", "CostmapFilterInfo"),
+        }
+    }
+    /// The publishers as the topic tree's sink on `node`, every failure logged.
+    fn on<'s>(&'s mut self, node: &'s mut Node, log: &'s mut dyn FnMut(&str)) -> OnNode<'s> {
+        OnNode { out: self, node, log }
+    }
+}
+
+/// The topic tree's sink: each message published latched (reliable, transient local, depth 1).
+struct OnNode<'s> {
+    out: &'s mut Publishers,
+    node: &'s mut Node,
+    log: &'s mut dyn FnMut(&str),
+}
+
+impl OnNode<'_> {
+    fn report(&mut self, r: Result<(), String>) -> Result<(), std::convert::Infallible> {
+        if let Err(e) = r {
+            (self.log)(&e);
+        }
+        Ok(())
+    }
+}
+
+impl Sink for OnNode<'_> {
+    type Error = std::convert::Infallible;
+    fn grid(&mut self, topic: &str, m: &OccupancyGrid) -> Result<(), Self::Error> {
+        let r = self.out.grids.publish(self.node, topic, &qos_latched(), m.clone());
+        self.report(r)
+    }
+    fn pose(&mut self, topic: &str, m: &msg::PoseStamped) -> Result<(), Self::Error> {
+        let r = self.out.poses.publish(self.node, topic, &qos_latched(), m.clone());
+        self.report(r)
+    }
+    fn path(&mut self, topic: &str, m: &msg::Path) -> Result<(), Self::Error> {
+        let r = self.out.paths.publish(self.node, topic, &qos_latched(), m.clone());
+        self.report(r)
+    }
+    fn filter_info(&mut self, topic: &str, m: &CostmapFilterInfo) -> Result<(), Self::Error> {
+        let r = self.out.infos.publish(self.node, topic, &qos_latched(), m.clone());
+        self.report(r)
     }
 }
 
@@ -495,7 +576,10 @@ impl Inputs {
         }
         loop {
             match clock.take() {
-                Ok(Some((m, _))) => r.clock = Some(m.clock.seconds()),
+                Ok(Some((m, _))) => {
+                    r.clock = Some(m.clock.seconds());
+                    r.clock_arrived = true;
+                }
                 Ok(None) => break,
                 Err(e) => {
                     skip(summary, log, format!("/clock: {e:?}"));
@@ -507,9 +591,11 @@ impl Inputs {
             match people.take() {
                 Ok(Some((m, _))) => {
                     let t = now(p, r);
-                    for why in r.people.update(&m, &r.tf, &p.global_frame, t) {
+                    let (seen, skipped) = sightings(&m, &r.tf, &p.global_frame);
+                    for why in skipped {
                         skip(summary, log, format!("{}: {why}", p.people_topic));
                     }
+                    r.people.extend(seen.into_iter().map(|s| (s, t)));
                     r.people_arrived = true;
                 }
                 Ok(None) => break,
@@ -528,8 +614,7 @@ impl Inputs {
                             "/stam/tasks: now {}",
                             if ids.is_empty() { "none".into() } else { ids.join(", ") }
                         ));
-                        r.windows = windows;
-                        r.new_tasks = Some(layers);
+                        r.new_tasks = Some((windows, layers));
                     }
                     Err(e) => skip(summary, log, format!("{e}; the previous tasks stay")),
                 },
@@ -547,92 +632,5 @@ fn world_unknown(world: &World) -> crate::space::UnknownPolicy {
     match &world.spaces[0].1 {
         Built::Grid(g) => g.unknown_policy(),
         _ => crate::space::UnknownPolicy::default(),
-    }
-}
-
-/// β on `--goal-topic` (for nav2) and on the task's own topic.
-fn publish_goal(
-    node: &mut Node,
-    p: &NodeParams,
-    poses: &mut Outputs<msg::PoseStamped>,
-    task: &Task,
-    goal: crate::geom::Pose2,
-    t: f64,
-    log: &mut dyn FnMut(&str),
-) {
-    let frame = &p.global_frame;
-    if let Some(topic) = &p.goal_topic
-        && let Err(e) = poses.publish(node, topic, &qos_reliable(), msg::pose_stamped(goal, t, frame))
-    {
-        log(&e);
-    }
-    if let Err(e) = poses.publish(
-        node,
-        &format!("{}/goal", task_topic(task)),
-        &qos_latched(),
-        msg::pose_stamped(goal, t, frame),
-    ) {
-        log(&e);
-    }
-}
-
-/// The path, then the maps that changed (β went out before, [`publish_goal`]).
-#[allow(clippy::too_many_arguments)]
-fn publish_tick(
-    node: &mut Node,
-    p: &NodeParams,
-    grid: &GridSpace,
-    live: &Live,
-    tick: &Tick,
-    t: f64,
-    first: bool,
-    grids: &mut Outputs<OccupancyGrid>,
-    paths: &mut Outputs<msg::Path>,
-    log: &mut dyn FnMut(&str),
-) {
-    let Some(task) = &tick.task else { return };
-    let root = task_topic(task);
-    let frame = &p.global_frame;
-    let mut report = |r: Result<(), String>| {
-        if let Err(e) = r {
-            log(&e);
-        }
-    };
-    if let (Some(path), true) = (&tick.path, tick.replanned || tick.goal_changed || first) {
-        let heading = tick.goal.as_ref().ok().map(|g| g.pose.heading);
-        let pts = path_poses(grid, &path.areas, heading);
-        report(paths.publish(node, &format!("{root}/path"), &qos_latched(), msg::path(&pts, t, frame)));
-    }
-    if tick.stats.recomposed > 0 || first {
-        let maps = live.maps();
-        report(grids.publish(
-            node,
-            &format!("{root}/composed"),
-            &qos_latched(),
-            msg::occupancy_grid(grid, maps.composed(), t, frame),
-        ));
-        report(grids.publish(
-            node,
-            &format!("{root}/gain"),
-            &qos_latched(),
-            msg::occupancy_grid(grid, maps.gain(), t, frame),
-        ));
-        let mask: Vec<f32> = maps.blocked().iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
-        report(grids.publish(
-            node,
-            "/stam/keepout_mask",
-            &qos_latched(),
-            msg::occupancy_grid(grid, &mask, t, frame),
-        ));
-    }
-    if p.layers && (tick.stats.layers_changed > 0 || first) {
-        for (i, layer) in live.config().layers.iter().enumerate() {
-            let lt = layer.task_or(task);
-            let name = layer.name.strip_prefix(&format!("{}/", lt.id())).unwrap_or(&layer.name);
-            if let Some(m) = live.maps().layer(i) {
-                let topic = format!("{}/affordance/{}", task_topic(lt), topic_part(name));
-                report(grids.publish(node, &topic, &qos_latched(), msg::occupancy_grid(grid, &m, t, frame)));
-            }
-        }
     }
 }

@@ -362,8 +362,9 @@ impl Timeline {
     }
 
     /// [`Timeline::at`] with entities reported from elsewhere (a tracker, a script): each
-    /// replaces the world's entity of the same id, or joins the state when no entity has it, and
-    /// a task whose target is reported is active in its window like any other.
+    /// replaces the pose, velocity and history of the world's entity of the same id (its kind
+    /// stays, and its tags unless the report has some), or joins the state when no entity has
+    /// it; a task whose target is reported is active in its window like any other.
     pub fn at_with(&self, t: f64, reported: &[Entity]) -> Result<WorldState, TimelineError> {
         let mut entities = Vec::with_capacity(self.actors.len() + reported.len());
         for a in self.actors.iter().filter(|a| !reported.iter().any(|r| r.id == a.entity.id)) {
@@ -380,7 +381,16 @@ impl Timeline {
                 }
             }
         }
-        entities.extend(reported.iter().cloned());
+        for r in reported {
+            let mut e = r.clone();
+            if let Some(a) = self.actors.iter().find(|a| a.entity.id == r.id) {
+                e.kind = a.entity.kind;
+                if e.tags.is_empty() {
+                    e.tags = a.entity.tags.clone();
+                }
+            }
+            entities.push(e);
+        }
         let tasks: Vec<Task> = self
             .tasks
             .iter()

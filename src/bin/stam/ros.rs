@@ -3,7 +3,8 @@
 use crate::{bad, bad_at};
 use anyhow::Result;
 use clap::Args;
-use stam::live::LiveParams;
+use stam::live::{PlayOptions, RobotMode};
+use stam::report::TickReport;
 use stam::ros::node::{NodeParams, RosError};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -96,14 +97,12 @@ pub fn ros(a: RosArgs) -> Result<ExitCode> {
         use_sim_time: a.use_sim_time,
         person_timeout: a.person_timeout,
         layers: a.layers,
-        live: LiveParams {
+        play: PlayOptions {
+            mode: RobotMode::Fixed,
             switch_margin: a.margin,
-            horizon: stam::live::Horizon {
-                seconds: a.horizon,
-                robot_speed: a.robot_speed,
-                ..Default::default()
-            },
-            ..LiveParams::default()
+            full: false,
+            horizon: a.horizon,
+            robot_speed: a.robot_speed,
         },
     };
     p.validate().map_err(bad)?;
@@ -116,10 +115,12 @@ pub fn ros(a: RosArgs) -> Result<ExitCode> {
     log(&format!("joining domain {domain} with world '{}' ({} Hz)", w.name, p.rate));
     let areas = w.spaces[0].1.space().len();
     let mut out_err = None;
-    let mut on_tick = |tick: &stam::live::Tick, _tasks: &[stam::state::Task]| {
+    let mut on_tick = |step: &stam::live::Step| {
         if a.json && out_err.is_none() {
             use std::io::Write as _;
-            if let Err(e) = writeln!(std::io::stdout().lock(), "{}", stam::report::tick(tick, areas)) {
+            let line = serde_json::to_string(&TickReport::of(&step.tick, areas, step.robot));
+            let written = line.map_err(std::io::Error::other).and_then(|l| writeln!(std::io::stdout().lock(), "{l}"));
+            if let Err(e) = written {
                 out_err = Some(e);
             }
         }
