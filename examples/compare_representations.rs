@@ -32,8 +32,8 @@ fn main() -> Result<(), stam::Error> {
     room_config.select.threshold = 0.1;
 
     let runs: Vec<(&str, &dyn Space, &[f32], Config)> = vec![
-        ("grid 5 cm", &*grid, &grid_cost, pipeline::following_config()),
-        ("graph 0.4 m", &topo, &topo_cost, pipeline::following_config()),
+        ("grid 5 cm", &*grid, &grid_cost, stam::tasks::following_config()),
+        ("graph 0.4 m", &topo, &topo_cost, stam::tasks::following_config()),
         ("rooms", &rooms, &rooms_cost, room_config),
     ];
 

@@ -41,7 +41,7 @@
 //! let state = WorldState::new(0.0, vec![alice], vec![task.clone()])?;
 //!
 //! let cost = costmap(&grid, &Inflation::new(0.1, 0.5, 10.0)?);
-//! let mut stam = Stam::new(pipeline::following_config())?;
+//! let mut stam = Stam::new(stam::tasks::following_config())?;
 //! let robot = Pose2::new(1.0, 5.0, 0.0);
 //! let out = stam.tick(&grid, &cost, &state, &task, robot)?;
 //! let goal = out.goal.expect("an open room has a good place to stand");

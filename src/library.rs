@@ -240,18 +240,6 @@ impl Library {
         crate::formats::write_atomically(path, self.to_ron()?.as_bytes())
             .map_err(|e| LibraryError::Io { path: path.display().to_string(), message: e.to_string() })
     }
-
-    /// Designed signatures for following a person, from human-robot following studies
-    /// (preferred distances about 1.2–2.0 m, behind the person):
-    /// `follow-distance`, `follow-behind`, `personal-space` (others' proxemic zones, the
-    /// target's own excluded) and `target-visible` (8 m range).
-    pub fn following() -> Self {
-        let mut l = Self::default();
-        for layer in crate::tasks::default_layers(crate::state::TaskKind::Follow) {
-            l.insert(layer.name, layer.signature);
-        }
-        l
-    }
 }
 
 #[cfg(test)]
@@ -260,7 +248,7 @@ mod tests {
     use crate::learn::{Frame, Gmm};
 
     fn lib() -> Library {
-        let mut l = Library::following();
+        let mut l = crate::tasks::following_library();
         let model = Gmm::new(
             vec![1.0],
             vec![vec![-1.5, 0.0, 1.0, 0.0]],

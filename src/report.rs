@@ -11,11 +11,11 @@
 //! - [`TickReport`]: one tick of the live loop ([`crate::live::Tick`]), one line of
 //!   `stam play --json`;
 //! - [`TeamTickReport`] and [`TeamRunReport`]: the same for a team, per robot;
-//! - [`SummaryLine`]: the last line of `stam play --json`, the run's figures.
+//! - [`SummaryLine`]: the last line of `stam play --json`, the run's figures ([`crate::live::Figures`]).
 
 use crate::formats::topics::{layer_name, path_poses};
 use crate::geom::Pose2;
-use crate::live::{Figures, Tick};
+use crate::live::Tick;
 use crate::pipeline::Outcome;
 use crate::plan::Path;
 use crate::space::Space;
@@ -462,32 +462,12 @@ pub struct TeamRunReport {
     pub tick: TeamTickReport,
 }
 
-/// One robot's figures in a team's summary.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RobotFigures {
-    /// The robot.
-    pub id: String,
-    /// Its figures.
-    pub figures: Figures,
-}
-
-/// A team run's figures.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct TeamFigures {
-    /// Every robot's.
-    pub robots: Vec<RobotFigures>,
-    /// Times the assignment changed after the first tick.
-    pub reassignments: usize,
-    /// The closest two goals of one tick over the run, metres.
-    pub closest_goals_m: Option<f64>,
-}
-
 /// The last line of `stam play --json`: the run's figures.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SummaryLine<T> {
     /// [`SCHEMA`].
     pub schema: u32,
-    /// The figures ([`Figures`] for one robot, [`TeamFigures`] for a team).
+    /// The figures ([`crate::live::Figures`] for one robot, [`crate::team::TeamFigures`] for a team).
     pub summary: T,
 }
 

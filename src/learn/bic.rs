@@ -3,7 +3,8 @@
 //! Bayesian Information Criterion").
 
 use super::LearnError;
-use super::gmm::{Columns, FitOptions, FitReport, Gmm, check_data};
+use super::columns::Columns;
+use super::gmm::{FitOptions, FitReport, Gmm, check_data};
 use rayon::prelude::*;
 use serde::Serialize;
 

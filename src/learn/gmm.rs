@@ -12,6 +12,7 @@
 //! bit for bit, whichever version runs.
 
 use super::LearnError;
+use super::columns::Columns;
 use super::kmeans::kmeans_labels;
 use super::vexp;
 use nalgebra::DMatrix;
@@ -306,7 +307,7 @@ impl Gmm {
     /// Mean ln p(x) per sample of data by columns: the E-step's sums, so the same value, bit
     /// for bit, as [`Gmm::score_samples`] averaged in sample order.
     pub(crate) fn mean_log_likelihood(&self, cols: &Columns) -> f64 {
-        let mut resp = vec![0.0; self.k() * cols.n];
+        let mut resp = vec![0.0; self.k() * cols.n()];
         e_step(self, cols, &mut resp)
     }
 
@@ -419,8 +420,8 @@ impl Gmm {
         opts: &FitOptions,
     ) -> Result<(Gmm, FitReport), LearnError> {
         opts.validate()?;
-        if cols.n < opts.k {
-            return Err(LearnError::TooFewSamples { n: cols.n, k: opts.k });
+        if cols.n() < opts.k {
+            return Err(LearnError::TooFewSamples { n: cols.n(), k: opts.k });
         }
         let starts = if opts.warm_start.is_some() { 1 } else { opts.n_init };
         let mut best: Option<(Gmm, FitReport)> = None;
@@ -476,44 +477,6 @@ pub(crate) fn start_seed(seed: u64, k: usize, start: u64) -> u64 {
     seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ start.wrapping_mul(0xD1B5_4A32_D192_ED03)
 }
 
-/// The samples by columns (`v[a·n + s]` = x_s[a]), so that the EM's loops run over samples in
-/// memory order and the compiler vectorises them.
-pub(crate) struct Columns {
-    d: usize,
-    n: usize,
-    v: Vec<f64>,
-}
-
-impl Columns {
-    /// `x` (n × d, row-major) by columns.
-    pub(crate) fn new(x: &[f64], d: usize) -> Self {
-        let n = x.len() / d;
-        let mut v = vec![0.0; n * d];
-        for (s, row) in x.chunks_exact(d).enumerate() {
-            for (a, &val) in row.iter().enumerate() {
-                v[a * n + s] = val;
-            }
-        }
-        Self { d, n, v }
-    }
-
-    /// Column `a`: x_s[a] for every sample s.
-    #[inline]
-    pub(crate) fn col(&self, a: usize) -> &[f64] {
-        &self.v[a * self.n..(a + 1) * self.n]
-    }
-
-    /// Samples n.
-    pub(crate) fn n(&self) -> usize {
-        self.n
-    }
-
-    /// Dimension d.
-    pub(crate) fn d(&self) -> usize {
-        self.d
-    }
-}
-
 /// Samples per block of the EM's loops: a block's columns stay in the L1 cache.
 const BLOCK: usize = 256;
 
@@ -541,7 +504,7 @@ fn m_step_kernel<S: pulp::Simd>(
     k: usize,
     reg: f64,
 ) -> Result<Gmm, LearnError> {
-    let (d, n) = (x.d, x.n);
+    let (d, n) = (x.d(), x.n());
     let mut weights = Vec::with_capacity(k);
     let mut means = Vec::with_capacity(k);
     let mut covs = Vec::with_capacity(k);
@@ -734,7 +697,7 @@ fn e_step(g: &Gmm, x: &Columns, resp: &mut [f64]) -> f64 {
 /// [`e_step`]'s body, inlined into each instruction set's version.
 #[inline(always)]
 fn e_step_kernel(g: &Gmm, x: &Columns, resp: &mut [f64]) -> f64 {
-    let (d, k, n) = (g.d, g.k(), x.n);
+    let (d, k, n) = (g.d, g.k(), x.n());
     let mut diff = vec![0.0; d * BLOCK];
     let (mut z, mut q) = (vec![0.0; BLOCK], vec![0.0; BLOCK]);
     let mut total = 0.0;
@@ -796,7 +759,7 @@ fn fit_once(
     opts: &FitOptions,
     start: u64,
 ) -> Result<(Gmm, FitReport), LearnError> {
-    let (d, n) = (cols.d, cols.n);
+    let (d, n) = (cols.d(), cols.n());
     let k = opts.k;
     let mut resp = vec![0.0; n * k];
     let mut g = match &opts.warm_start {

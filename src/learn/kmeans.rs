@@ -1,7 +1,7 @@
 //! k-means: k-means++ seeding (greedy, as scikit-learn: 2 + ⌊ln k⌋ candidates a step) and Lloyd
 //! iterations until the centres move less than `tol` × the mean per-dimension variance.
 
-use super::gmm::Columns;
+use super::columns::Columns;
 use rand::Rng;
 
 /// Squared distance between two points.

@@ -21,6 +21,7 @@
 //! | `vexp.rs` | the E-step's `exp`, vectorised and the same bits on every CPU |
 
 mod bic;
+mod columns;
 mod context;
 mod csv;
 mod gmm;

@@ -293,17 +293,3 @@ pub(crate) fn choose(
     selector.select(space, &input, &config.select, candidates)
 }
 
-/// The following STAM of [`Library::following`](crate::library::Library::following): distance
-/// band × behind × personal space (cropping below 0.3) × visibility, combined by a weighted
-/// geometric mean (the bearing at half weight): the defaults of a Follow task
-/// ([`crate::tasks::default_layers`]), unbound.
-pub fn following_config() -> Config {
-    let (mut layers, mut weights) = (Vec::new(), Vec::new());
-    for l in crate::tasks::default_layers(crate::state::TaskKind::Follow) {
-        layers.push(l.layer());
-        weights.push(l.weight);
-    }
-    let mut c = Config::new(layers);
-    c.phi = Phi::WeightedGeometricMean(weights);
-    c
-}

@@ -31,7 +31,7 @@ pub mod assign;
 mod player;
 
 pub use assign::{Assignment, assign, greedy};
-pub use player::{TeamPlayer, TeamStep, closest_goals};
+pub use player::{RobotFigures, TeamFigures, TeamPlayer, TeamStep, closest_goals};
 
 use crate::error::Error;
 use crate::geom::Pose2;

@@ -7,8 +7,8 @@
 use super::{Team, TeamParams, TeamTick};
 use crate::error::Error;
 use crate::geom::Pose2;
-use crate::live::{PlayOptions, RobotMode, RunSummary, band_of};
-use crate::report::{RobotFigures, TeamFigures};
+use crate::live::{Figures, PlayOptions, RobotMode, RunSummary, band_of};
+use serde::Serialize;
 use crate::space::Space;
 use crate::state::WorldState;
 use crate::timeline::{PeopleTracker, Sighting, Timeline};
@@ -29,6 +29,26 @@ pub struct TeamPlayer<'a> {
     reassignments: usize,
     closest: Option<f64>,
     total_ms: f64,
+}
+
+/// One robot's figures in a team's summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RobotFigures {
+    /// The robot.
+    pub id: String,
+    /// Its figures.
+    pub figures: Figures,
+}
+
+/// A team run's figures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TeamFigures {
+    /// Every robot's.
+    pub robots: Vec<RobotFigures>,
+    /// Times the assignment changed after the first tick.
+    pub reassignments: usize,
+    /// The closest two goals of one tick over the run, metres.
+    pub closest_goals_m: Option<f64>,
 }
 
 /// One step of a team: the tick, the poses it was made from, and s_E(t).

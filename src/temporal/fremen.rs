@@ -48,7 +48,7 @@ impl PeriodGrid {
                 self.periods
             )));
         }
-        if !(self.epoch.is_finite() && self.epoch.abs() <= crate::timeline::MAX_TIME) {
+        if !(self.epoch.is_finite() && self.epoch.abs() <= super::MAX_TIME) {
             return Err(TemporalError::Parameter(format!(
                 "the epoch must be within ±1e12 s, got {}",
                 self.epoch

@@ -25,6 +25,11 @@
 //! ([`TopoSpace::apply_edge_models`](crate::space::TopoSpace::apply_edge_models)).
 //! `docs/temporal.md` reproduces the door benchmark.
 
+/// Largest |time| of a keyframe, a task window, a CSV track row or a model's epoch, seconds
+/// (about 31 700 years): beyond it, times lose the millisecond in an f64 and spans overflow
+/// tick counts.
+pub const MAX_TIME: f64 = 1e12;
+
 mod baseline;
 mod evaluate;
 mod fremen;

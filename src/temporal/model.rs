@@ -113,7 +113,7 @@ impl TemporalModel {
                 }
             ));
         }
-        if !(h.epoch.is_finite() && h.epoch.abs() <= crate::timeline::MAX_TIME) {
+        if !(h.epoch.is_finite() && h.epoch.abs() <= super::MAX_TIME) {
             return bad(format!("the histogram's epoch must be within ±1e12 s, got {}", h.epoch));
         }
         let (a, b) = self.span;

@@ -25,9 +25,7 @@ use crate::geom::{Point2, Pose2, angle_diff, wrap_angle};
 use crate::state::{Entity, StateError, Task, WorldState};
 use serde::Deserialize;
 
-/// Largest |time| of a keyframe, a task window or a CSV track row, seconds (about 31 700
-/// years): beyond it, times lose the millisecond in an f64 and spans overflow tick counts.
-pub const MAX_TIME: f64 = 1e12;
+pub use crate::temporal::MAX_TIME;
 
 /// Largest |x| or |y| of a keyframe or a CSV track row, metres (10 000 km: any map on Earth).
 pub const MAX_COORDINATE: f64 = 1e7;

@@ -1,6 +1,7 @@
 //! Integration tests, compiled as one binary. Tests that read `../shared/data` are
 //! `#[ignore]`d (a fresh clone has no such folder); `.ci/run` runs them with `--ignored`.
 
+mod architecture;
 mod cli;
 mod equivalence;
 mod experiment;

@@ -5,7 +5,7 @@ use stam::space::{is_lethal, rooms_from_grid, topo_from_grid};
 use std::sync::Arc;
 
 fn following_on(space: &dyn Space, cost: &[f32], scene: &stam::scenes::Scene) -> stam::pipeline::Outcome {
-    let mut stam = Stam::new(pipeline::following_config()).expect("config");
+    let mut stam = Stam::new(stam::tasks::following_config()).expect("config");
     stam.tick(space, cost, &scene.state, &scene.task, scene.robot).expect("tick")
 }
 

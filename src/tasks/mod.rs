@@ -34,11 +34,14 @@
 //! With one task and a shared layer list, [`TaskLayers::config_for`] gives that list as it is:
 //! a one-task world keeps its results to the bit.
 
-use crate::affordance::{BearingSector, DistanceBand, KeepAway, PersonalSpace, Visibility};
+mod defaults;
+
+pub use defaults::{default_layers, following_config, following_library};
+
 use crate::error::Error;
 use crate::library::Signature;
 use crate::pipeline::{Config, Layer};
-use crate::state::{Task, TaskKind, primary_of};
+use crate::state::{Task, primary_of};
 
 /// One affordance a task is made of: a signature θ(i) with its φ weight and optional crop.
 #[derive(Debug, Clone, PartialEq)]
@@ -73,67 +76,6 @@ impl TaskLayer {
         let mut layer = Layer::new(self.name.clone(), self.signature.clone());
         layer.crop_below = self.crop_below;
         layer
-    }
-}
-
-/// The default layers of a task kind (see the module docs for where they come from).
-pub fn default_layers(kind: TaskKind) -> Vec<TaskLayer> {
-    use std::f64::consts::PI;
-    let personal = || {
-        TaskLayer::new(
-            "personal-space",
-            Signature::PersonalSpace(PersonalSpace { exclude_target: true, ..Default::default() }),
-        )
-        .crop_below(0.3)
-    };
-    let visible =
-        || TaskLayer::new("target-visible", Signature::Visibility(Visibility { max_range: 8.0, soft: 1.0 }));
-    match kind {
-        // The order of `Library::following`, so that `pipeline::following_config` is these.
-        TaskKind::Follow => vec![
-            TaskLayer::new(
-                "follow-behind",
-                Signature::BearingSector(BearingSector {
-                    centre: PI,
-                    half_width: 0.6,
-                    soft: 1.2,
-                    use_motion: true,
-                }),
-            )
-            .weight(0.5),
-            TaskLayer::new(
-                "follow-distance",
-                Signature::DistanceBand(DistanceBand { min: 1.2, max: 2.0, soft: 0.6 }),
-            ),
-            personal(),
-            visible(),
-        ],
-        TaskKind::Approach => vec![
-            TaskLayer::new(
-                "approach-distance",
-                Signature::DistanceBand(DistanceBand { min: 0.8, max: 1.2, soft: 0.5 }),
-            ),
-            TaskLayer::new(
-                "approach-front",
-                Signature::BearingSector(BearingSector {
-                    centre: 0.0,
-                    half_width: 0.6,
-                    soft: 0.9,
-                    use_motion: false,
-                }),
-            )
-            .weight(0.5),
-            personal(),
-            visible(),
-        ],
-        // Where no fixed sensor watches, weighted by how long ago the robot looked.
-        TaskKind::Patrol => vec![
-            TaskLayer::new("unwatched", Signature::Coverage(crate::affordance::Coverage::default())),
-            TaskLayer::new("stale", Signature::Staleness(crate::affordance::Staleness::default())),
-        ],
-        TaskKind::Avoid => {
-            vec![TaskLayer::new("keep-away", Signature::KeepAway(KeepAway::default())).crop_below(0.01)]
-        }
     }
 }
 
@@ -242,7 +184,9 @@ impl TaskLayers {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::affordance::DistanceBand;
     use crate::compose::Phi;
+    use crate::state::TaskKind;
 
     fn base() -> Config {
         let mut c = Config::new(Vec::new());
@@ -273,7 +217,7 @@ mod tests {
 
     #[test]
     fn the_one_task_form_is_kept_as_it_is() {
-        let base = crate::pipeline::following_config();
+        let base = following_config();
         let tl = TaskLayers::new(base.clone());
         let follow = Task::new(TaskKind::Follow, "alice");
         let c = tl.config_for(std::slice::from_ref(&follow)).unwrap();
