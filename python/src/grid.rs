@@ -83,8 +83,15 @@ impl Grid {
             Some(o) => arrays::pose("origin", o)?,
             None => Pose2::default(),
         };
-        let g = stam::formats::occupancy::grid_from_values(shape[1], shape[0], &data, res, origin, unknown_policy(unknown)?)
-            .map_err(stam_err)?;
+        let g = stam::formats::occupancy::grid_from_values(
+            shape[1],
+            shape[0],
+            &data,
+            res,
+            origin,
+            unknown_policy(unknown)?,
+        )
+        .map_err(stam_err)?;
         Ok(Self { grid: Arc::new(g) })
     }
 

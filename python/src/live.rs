@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use stam::geom::Point2;
 use stam::live::{Drive, PlayOptions, RobotMode, Schedule};
-use stam::report::TickReport;
+use stam::report::{TeamTickReport, TickReport};
 use stam::timeline::Sighting;
 use std::sync::Arc;
 
@@ -20,7 +20,11 @@ struct Owner {
     index: usize,
 }
 
-type PlayerOf<'a> = stam::live::Player<'a>;
+/// The library's player of a world: its robot, or its team.
+enum PlayerOf<'a> {
+    One(Box<stam::live::Player<'a>>),
+    Team(Box<stam::team::TeamPlayer<'a>>),
+}
 
 self_cell::self_cell!(
     /// The world and the player over one of its spaces, in one value.
@@ -33,7 +37,8 @@ self_cell::self_cell!(
 
 /// The live loop over a world: A_E, β and the path kept up to date tick after tick, maps
 /// re-evaluated only where the world changed. A loop over the library's player
-/// ([`stam::live::Player`]), as `stam play` and the ROS 2 node are.
+/// ([`stam::live::Player`], or [`stam::team::TeamPlayer`] for a world with a team of robots),
+/// as `stam play` and the ROS 2 node are.
 #[pyclass(module = "stam")]
 pub struct Live {
     cell: PlayerCell,
@@ -75,7 +80,8 @@ impl Live {
     /// fresh β must stay admissible for while people walk (0: β for the present only; the
     /// default is `stam play`'s: a driving robot's β is where it would stay longest while β
     /// stays admissible, as in `stam play`); `full` recomputes every map at every tick. The
-    /// first tick is at `start` (default: the world's time).
+    /// first tick is at `start` (default: the world's time). On a world with a team of robots
+    /// every robot drives (or stands) so, and each tick is a line of `stam play --json` on it.
     #[new]
     #[pyo3(signature = (world, rate = 10.0, robot = "drive", speed = 0.5, margin = 0.05, horizon = stam::live::PLAY_HORIZON, full = false, space = None, start = None))]
     #[allow(clippy::too_many_arguments)]
@@ -90,7 +96,6 @@ impl Live {
         space: Option<&Bound<'_, PyAny>>,
         start: Option<f64>,
     ) -> PyResult<Self> {
-        crate::world::one_robot(&world.world)?;
         Schedule::check_rate(rate).map_err(|e| PyValueError::new_err(e.to_string()))?;
         let mode = match robot {
             "drive" => RobotMode::Drive(Drive { speed, ..Drive::default() }),
@@ -107,8 +112,14 @@ impl Live {
         let from = arrays::finite("start", start.unwrap_or(world.world.time))?;
         let schedule = Schedule { from, to: from, rate, ticks: 0 };
         let owner = Owner { world: world.world.clone(), index };
-        let cell = PlayerCell::try_new(owner, |o| o.world.player(o.index, &options, schedule.dt()))
-            .map_err(stam_err)?;
+        let cell = PlayerCell::try_new(owner, |o| {
+            if o.world.team.len() > 1 {
+                o.world.team_player(o.index, &options, schedule.dt()).map(|p| PlayerOf::Team(Box::new(p)))
+            } else {
+                o.world.player(o.index, &options, schedule.dt()).map(|p| PlayerOf::One(Box::new(p)))
+            }
+        })
+        .map_err(stam_err)?;
         Ok(Self { cell, schedule, ticks: 0 })
     }
 
@@ -137,18 +148,37 @@ impl Live {
             Some(p) => self::people(p)?,
             None => Vec::new(),
         };
+        let team = self.cell.with_dependent(|_, p| matches!(p, PlayerOf::Team(_)));
+        if team && (robot.is_some() || maps) {
+            return Err(PyValueError::new_err(
+                "a team's loop takes no robot pose and gives no maps: each robot drives itself",
+            ));
+        }
         let cell = &mut self.cell;
         let record = py.detach(|| {
-            cell.with_dependent_mut(|_, player| {
-                if let Some(r) = robot {
-                    player.set_robot(r);
+            cell.with_dependent_mut(|o, player| {
+                let areas = o.world.spaces[o.index].1.space().len();
+                let json = |v: serde_json::Result<serde_json::Value>| v.map_err(|e| stam_err(e.to_string()));
+                match player {
+                    PlayerOf::One(player) => {
+                        if let Some(r) = robot {
+                            player.set_robot(r);
+                        }
+                        for s in reported {
+                            player.report(s, t);
+                        }
+                        let step = player.step(t).map_err(stam_err)?;
+                        json(serde_json::to_value(TickReport::of(&step.tick, areas, step.robot)))
+                    }
+                    PlayerOf::Team(player) => {
+                        for s in reported {
+                            player.report(s, t);
+                        }
+                        let step = player.step(t).map_err(stam_err)?;
+                        let r = TeamTickReport::of(player.ids(), &step.tick, areas, &step.poses);
+                        json(serde_json::to_value(r))
+                    }
                 }
-                for s in reported {
-                    player.report(s, t);
-                }
-                let step = player.step(t).map_err(stam_err)?;
-                let report = TickReport::of(&step.tick, player.space().len(), step.robot);
-                serde_json::to_value(report).map_err(|e| stam_err(e.to_string()))
             })
         })?;
         self.ticks += 1;
@@ -156,6 +186,9 @@ impl Live {
         if maps {
             // One copy each, from the loop's own maps into numpy.
             let d = self.cell.with_dependent(|o, player| -> PyResult<Bound<'py, PyDict>> {
+                let PlayerOf::One(player) = player else {
+                    return Err(PyValueError::new_err("a team's loop gives no maps"));
+                };
                 let built = &o.world.spaces[o.index].1;
                 let d = PyDict::new(py);
                 d.set_item("composed", map_array(py, built, player.live().maps().composed())?)?;
@@ -167,11 +200,23 @@ impl Live {
         Ok(out)
     }
 
-    /// The robot's pose (x, y, heading): where the last tick left it.
+    /// The robot's pose (x, y, heading): where the last tick left it (a team's first robot).
     #[getter]
     fn robot(&self) -> (f64, f64, f64) {
-        let r = self.cell.with_dependent(|_, p| p.robot());
+        let r = self.cell.with_dependent(|_, p| match p {
+            PlayerOf::One(p) => p.robot(),
+            PlayerOf::Team(p) => p.poses()[0],
+        });
         (r.x, r.y, r.heading)
+    }
+    /// Every robot's pose (x, y, heading), in the world's order: one for a one-robot world.
+    #[getter]
+    fn robots(&self) -> Vec<(f64, f64, f64)> {
+        let poses = self.cell.with_dependent(|_, p| match p {
+            PlayerOf::One(p) => vec![p.robot()],
+            PlayerOf::Team(p) => p.poses().to_vec(),
+        });
+        poses.into_iter().map(|r| (r.x, r.y, r.heading)).collect()
     }
     /// Ticks so far.
     #[getter]

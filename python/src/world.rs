@@ -6,8 +6,8 @@ use crate::grid::Grid;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::{PyIndexError, PyKeyError};
 use pyo3::prelude::*;
-use stam::report::GoalReport;
 use pyo3::types::{PyDict, PyList};
+use stam::report::GoalReport;
 use stam::world::Built;
 use std::sync::Arc;
 

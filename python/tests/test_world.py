@@ -8,17 +8,25 @@ import pytest
 import stam
 from conftest import REPO, WORLDS, cli_json, play_ticks
 
-# Worlds with a team of robots are not in the Python API yet (test_a_team_world_is_refused).
+# `World.run` takes one robot (test_a_team_world_runs_live_only); `Live` takes every world.
 TEAMS = {"team.ron"}
 BUNDLED = sorted(p.name for p in WORLDS.glob("*.ron") if p.name not in TEAMS)
+EVERY = sorted(p.name for p in WORLDS.glob("*.ron"))
 
 # Wall-clock fields: the only ones two runs of one tick may disagree on.
 TIMES = {"ms", "stages_ms"}
 
 
 def without_times(v):
+    """A record without its wall-clock fields; the driven robot's pose rounded to 1e-9 (the
+    command line and the extension may be built at other optimisation levels, which can round
+    a heading in the last bit)."""
     if isinstance(v, dict):
-        return {k: without_times(x) for k, x in v.items() if k not in TIMES}
+        return {
+            k: (tuple(round(r[c], 9) for c in ("x", "y", "heading")) if k == "robot" else without_times(r))
+            for k, r in v.items()
+            if k not in TIMES
+        }
     if isinstance(v, list):
         return [without_times(x) for x in v]
     return v
@@ -38,7 +46,7 @@ def test_run_equals_the_cli_value_for_value(name):
         assert without_times(world.run(space=i).to_dict()) == without_times(want)
 
 
-@pytest.mark.parametrize("name", ["apartment.ron", "office-day.ron", "hospital.ron"])
+@pytest.mark.parametrize("name", EVERY)
 def test_live_equals_stam_play_tick_for_tick(name):
     path = WORLDS / name
     world = stam.World.load(path)
@@ -49,6 +57,8 @@ def test_live_equals_stam_play_tick_for_tick(name):
         got = live.tick()
         assert without_times(got) == without_times(want), f"t = {want['t']}"
     assert live.ticks == len(lines) == 21
+    if name in TEAMS:
+        return
     # Without a horizon, as `stam play --horizon 0`.
     lines = play_ticks(str(path), "--to", str(start + 4.0), "--rate", "5", "--horizon", "0")
     live = stam.Live(world, rate=5.0, horizon=0.0)
@@ -157,9 +167,31 @@ def test_bad_worlds_raise_with_file_line_and_column():
         stam.World.load(REPO / "no-such-world.ron")
 
 
-def test_a_team_world_is_refused_with_what_runs_it():
+def test_a_team_world_runs_live_only():
     world = stam.World.load(WORLDS / "team.ron")
     with pytest.raises(ValueError, match="team of 3 robots.*stam play"):
         world.run()
-    with pytest.raises(ValueError, match="team of 3 robots"):
-        stam.Live(world)
+    live = stam.Live(world, rate=5.0)
+    first = live.tick()
+    assert first["schema"] == 1 and [r["id"] for r in first["robots"]] == ["r1", "r2", "r3"]
+    assert len(live.robots) == 3
+    with pytest.raises(ValueError, match="no robot pose"):
+        live.tick(robot=(1.0, 1.0, 0.0))
+
+
+@pytest.mark.parametrize("name", ["apartment.ron", "office.ron", "aruba.ron", "hospital.ron"])
+def test_people_fed_from_outside_give_stam_plays_goals(name):
+    """The world's people at rest, fed every tick through `people=` as a tracker would report
+    them, replace the world's and leave β as `stam play` has it: one world-state source."""
+    path = WORLDS / name
+    world = stam.World.load(path)
+    people = {
+        e["id"]: (e["x"], e["y"], e["heading"], e["vx"], e["vy"])
+        for e in world.entities
+        if e["kind"] == "person"
+    }
+    lines = play_ticks(str(path), "--to", str(world.time + 3.0), "--rate", "10")
+    live = stam.Live(world, rate=10.0)
+    for want in lines:
+        got = live.tick(people=people)
+        assert without_times(got) == without_times(want), f"{name}, t = {want['t']}"

@@ -154,9 +154,14 @@ fn grid_text() -> String {
 }
 
 fn path_text() -> String {
-    let ps =
-        format!("MSG: geometry_msgs/PoseStamped\n{}", pose_stamped_text().split(SEP).next().unwrap_or_default());
-    schema("std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n", &[HEADER, TIME, &ps, POSE, POINT, QUATERNION])
+    let ps = format!(
+        "MSG: geometry_msgs/PoseStamped\n{}",
+        pose_stamped_text().split(SEP).next().unwrap_or_default()
+    );
+    schema(
+        "std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n",
+        &[HEADER, TIME, &ps, POSE, POINT, QUATERNION],
+    )
 }
 
 fn filter_info_text() -> String {
@@ -206,6 +211,23 @@ pub fn read_grids(bytes: &[u8], topic: &str) -> Result<Vec<msg::OccupancyGrid>, 
             continue;
         }
         out.push(msg::from_cdr::<msg::OccupancyGrid>(&m.data).map_err(|e| format!("{topic}: {e}"))?);
+    }
+    Ok(out)
+}
+
+/// Every topic of a bag with its type and how many messages it holds, in the order the
+/// messages come (for tests and checks).
+pub fn topics(bytes: &[u8]) -> Result<Vec<(String, String, usize)>, String> {
+    let mut out: Vec<(String, String, usize)> = Vec::new();
+    for m in mcap::MessageStream::new(bytes).map_err(|e| e.to_string())? {
+        let m = m.map_err(|e| e.to_string())?;
+        match out.iter_mut().find(|(t, ..)| *t == m.channel.topic) {
+            Some(e) => e.2 += 1,
+            None => {
+                let ty = m.channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default();
+                out.push((m.channel.topic.clone(), ty, 1));
+            }
+        }
     }
     Ok(out)
 }

@@ -108,5 +108,4 @@ mod tests {
         m.info.resolution = f32::NAN;
         assert!(grid_from_msg(&m, UnknownPolicy::Lethal).is_err());
     }
-
 }

@@ -54,7 +54,9 @@ pub fn sightings(m: &People, tf: &TfBuffer, global: &str) -> (Vec<Sighting>, Vec
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::formats::msg::{Header, Person, Point, Quaternion, TfMessage, Transform, TransformStamped, Vector3};
+    use crate::formats::msg::{
+        Header, Person, Point, Quaternion, TfMessage, Transform, TransformStamped, Vector3,
+    };
 
     fn person(name: &str, x: f64, y: f64, vx: f64) -> Person {
         Person {
@@ -71,11 +73,18 @@ mod tests {
         let mut tf = TfBuffer::new();
         let m = People {
             header: Header { frame_id: "/map".into(), ..Default::default() },
-            people: vec![person("alice", 1.0, 2.0, 0.5), person("", 0.0, 0.0, 0.0), person("bob", f64::NAN, 0.0, 0.0)],
+            people: vec![
+                person("alice", 1.0, 2.0, 0.5),
+                person("", 0.0, 0.0, 0.0),
+                person("bob", f64::NAN, 0.0, 0.0),
+            ],
         };
         let (seen, skipped) = sightings(&m, &tf, "map");
         assert_eq!(skipped.len(), 2, "{skipped:?}");
-        assert_eq!((seen.len(), seen[0].position, seen[0].velocity), (1, Point2::new(1.0, 2.0), Point2::new(0.5, 0.0)));
+        assert_eq!(
+            (seen.len(), seen[0].position, seen[0].velocity),
+            (1, Point2::new(1.0, 2.0), Point2::new(0.5, 0.0))
+        );
         // In the robot's frame, turned a quarter on the map: 1 m ahead is 1 m along map y.
         let half = std::f64::consts::FRAC_PI_2;
         tf.insert(&TfMessage {

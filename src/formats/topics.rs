@@ -195,7 +195,13 @@ impl TopicTree {
 
     /// A new map E and its cost: [`COST`] and [`FILTER_INFO`]; the next tick writes every
     /// topic.
-    pub fn map<S: Sink>(&mut self, sink: &mut S, t: f64, grid: &GridSpace, cost: &[f32]) -> Result<(), S::Error> {
+    pub fn map<S: Sink>(
+        &mut self,
+        sink: &mut S,
+        t: f64,
+        grid: &GridSpace,
+        cost: &[f32],
+    ) -> Result<(), S::Error> {
         self.first = true;
         sink.grid(COST, &msg::occupancy_grid(grid, cost, t, &self.frame))?;
         let info = CostmapFilterInfo {

@@ -157,7 +157,8 @@ impl Default for PlayOptions {
 impl PlayOptions {
     /// A robot that drives at `speed` m/s (`drive`), or stands (`!drive`).
     pub fn driving(drive: bool, speed: f64) -> Self {
-        let mode = if drive { RobotMode::Drive(Drive { speed, ..Drive::default() }) } else { RobotMode::Fixed };
+        let mode =
+            if drive { RobotMode::Drive(Drive { speed, ..Drive::default() }) } else { RobotMode::Fixed };
         Self { mode, ..Self::default() }
     }
 
@@ -172,8 +173,12 @@ impl PlayOptions {
             RobotMode::Fixed => self.robot_speed,
         };
         let horizon = Horizon { seconds: self.horizon, robot_speed, ..Horizon::default() };
-        let params =
-            LiveParams { switch_margin: self.switch_margin, full: self.full, horizon, ..LiveParams::default() };
+        let params = LiveParams {
+            switch_margin: self.switch_margin,
+            full: self.full,
+            horizon,
+            ..LiveParams::default()
+        };
         params.validate()?;
         Ok(params)
     }

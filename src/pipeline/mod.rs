@@ -292,4 +292,3 @@ pub(crate) fn choose(
     let candidates = if config.select.threshold > 0.0 { maps.region() } else { None };
     selector.select(space, &input, &config.select, candidates)
 }
-

@@ -230,8 +230,9 @@ fn subscribe<T: 'static>(
 /// Everything the node received and keeps between ticks.
 struct Received {
     tf: TfBuffer,
-    /// People seen since the last tick, with when they arrived.
-    people: Vec<(Sighting, f64)>,
+    /// People seen since the last tick, with when they arrived (none: on sim time before the
+    /// first `/clock`, when the clock starts).
+    people: Vec<(Sighting, Option<f64>)>,
     /// Tasks received on `/stam/tasks`, to hand to the player.
     new_tasks: Option<(Vec<TaskWindow>, TaskLayers)>,
     new_map: Option<GridSpace>,
@@ -357,8 +358,11 @@ pub fn run(
             let due = last_tick.map_or(Duration::ZERO, |l| period.saturating_sub(l.elapsed()));
             poll.poll(&mut events, Some(due.min(Duration::from_millis(100)))).map_err(dds)?;
             inputs.drain(world, p, &mut received, &mut summary, log);
-            for (s, at) in received.people.drain(..) {
-                player.report(s, at);
+            if !(p.use_sim_time && received.clock.is_none()) {
+                let t = now(p, &received);
+                for (s, at) in received.people.drain(..) {
+                    player.report(s, at.unwrap_or(t));
+                }
             }
             if let Some(g) = received.new_map.take() {
                 robot = player.robot();
@@ -590,7 +594,7 @@ impl Inputs {
         loop {
             match people.take() {
                 Ok(Some((m, _))) => {
-                    let t = now(p, r);
+                    let t = if p.use_sim_time { r.clock } else { Some(now(p, r)) };
                     let (seen, skipped) = sightings(&m, &r.tf, &p.global_frame);
                     for why in skipped {
                         skip(summary, log, format!("{}: {why}", p.people_topic));

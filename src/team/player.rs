@@ -8,10 +8,10 @@ use super::{Team, TeamParams, TeamTick};
 use crate::error::Error;
 use crate::geom::Pose2;
 use crate::live::{Figures, PlayOptions, RobotMode, RunSummary, band_of};
-use serde::Serialize;
 use crate::space::Space;
 use crate::state::WorldState;
 use crate::timeline::{PeopleTracker, Sighting, Timeline};
+use serde::Serialize;
 
 /// The live loop of a team over a world's timeline.
 pub struct TeamPlayer<'a> {

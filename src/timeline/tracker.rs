@@ -83,10 +83,9 @@ impl PeopleTracker {
         let heading = match s.heading {
             Some(h) => h,
             None if s.velocity.norm() > MOVING => s.velocity.y.atan2(s.velocity.x),
-            None => prev
-                .map(|p| p.entity.pose.heading)
-                .or_else(|| self.known.get(&s.id).copied())
-                .unwrap_or(0.0),
+            None => {
+                prev.map(|p| p.entity.pose.heading).or_else(|| self.known.get(&s.id).copied()).unwrap_or(0.0)
+            }
         };
         let mut trail = prev.map(|p| p.trail.clone()).unwrap_or_default();
         if let Some(p) = prev

@@ -14,7 +14,11 @@ fn unit_of(rel: &Path) -> Option<String> {
     }
     if top == "formats" && parts.len() > 1 {
         let file = parts[1].trim_end_matches(".rs");
-        return Some(if file == "mod" || file == "yaml" { "formats".into() } else { format!("formats::{file}") });
+        return Some(if file == "mod" || file == "yaml" {
+            "formats".into()
+        } else {
+            format!("formats::{file}")
+        });
     }
     Some(top)
 }
@@ -44,7 +48,8 @@ fn code(path: &Path) -> String {
 
 /// The identifiers after each `prefix` in `code` (`crate::a::b` gives `a` and `b`).
 fn paths_after(code: &str, prefix: &str) -> Vec<(String, String)> {
-    let ident = |s: &str| s.chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect::<String>();
+    let ident =
+        |s: &str| s.chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect::<String>();
     code.match_indices(prefix)
         .filter(|(i, _)| !code[..*i].ends_with(|c: char| c.is_ascii_alphanumeric() || c == '_'))
         .map(|(i, _)| {
@@ -78,7 +83,8 @@ fn imports(root: &Path) -> BTreeMap<String, BTreeSet<String>> {
     rust_files(&src, &mut files);
     let units: BTreeSet<String> =
         files.iter().filter_map(|f| unit_of(f.strip_prefix(&src).expect("under src"))).collect();
-    let mut edges: BTreeMap<String, BTreeSet<String>> = units.iter().map(|u| (u.clone(), BTreeSet::new())).collect();
+    let mut edges: BTreeMap<String, BTreeSet<String>> =
+        units.iter().map(|u| (u.clone(), BTreeSet::new())).collect();
     for f in &files {
         let Some(unit) = unit_of(f.strip_prefix(&src).expect("under src")) else { continue };
         // The crate's error type names every unit's error: the one exception of the table.

@@ -3,6 +3,7 @@
 
 mod architecture;
 mod cli;
+mod doors;
 mod equivalence;
 mod experiment;
 mod fuzz;

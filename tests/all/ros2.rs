@@ -233,3 +233,175 @@ fn a_bad_robot_speed_is_refused_before_joining_the_graph() {
         assert!(!err.contains("joining domain"), "refused before joining: {err}");
     }
 }
+
+/// `stam play --json` at 10 Hz over `span` seconds from the world's time: every tick's line.
+fn play_lines(root: &std::path::Path, world: &str, span: f64) -> Vec<stam::report::TickReport> {
+    let w = stam::world::load(&root.join(world)).expect("world");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
+        .args(["play", world, "--json", "--rate", "10", "--to", &(w.time + span).to_string()])
+        .current_dir(root)
+        .output()
+        .expect("stam play runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    text.lines()
+        .filter(|l| !l.contains("\"summary\""))
+        .map(|l| serde_json::from_str(l).expect("a tick"))
+        .collect()
+}
+
+/// One door, one answer: the node, fed over DDS the robot's poses that `stam play` drove and the
+/// world's people, and stepped on `/clock` at `stam play`'s tick times, gives the same β at every
+/// tick, on every bundled world whose first space is a grid (the patrol among them: places as
+/// task targets and fixed sensors reach the node as they reach `stam play`). People who walk a
+/// track stay the world's, in both: `people_msgs/Person` carries no heading, so a track's own
+/// headings could not go over the wire; people at rest, or moving with a velocity, go over DDS
+/// and replace the world's in the node.
+#[test]
+#[ignore = "opens a DDS participant: run through ../shared/tools/loopback-netns.sh (.ci/run does)"]
+fn the_node_on_sim_time_gives_stam_plays_goal_at_every_tick() {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let worlds =
+        ["apartment.ron", "apartment-map.ron", "office.ron", "office-day.ron", "patrol.ron", "aruba.ron"];
+    for (n, world) in worlds.iter().enumerate() {
+        let want = play_lines(&root, &format!("worlds/{world}"), 3.0);
+        let w = stam::world::load(&root.join("worlds").join(world)).expect("world");
+        let domain = 60 + n as u16;
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
+            .args([
+                "ros",
+                &format!("worlds/{world}"),
+                "--use-sim-time",
+                "--rate",
+                "10",
+                "--robot-speed",
+                "0.5",
+                "--duration",
+                "60",
+                "--domain",
+                &domain.to_string(),
+                "--json",
+            ])
+            .current_dir(&root)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("stam ros starts");
+        let stdout = child.stdout.take().expect("stdout");
+        let (tx, rx) = std::sync::mpsc::channel::<stam::report::TickReport>();
+        std::thread::spawn(move || {
+            use std::io::BufRead;
+            for line in std::io::BufReader::new(stdout).lines().map_while(Result::ok) {
+                if let Ok(r) = serde_json::from_str(&line) {
+                    let _ = tx.send(r);
+                }
+            }
+        });
+        let ctx = Context::with_options(ContextOptions::new().domain_id(domain)).expect("context");
+        let mut node = ctx
+            .new_node(NodeName::new("/", "peer").expect("name"), NodeOptions::new().enable_rosout(false))
+            .expect("node");
+        let tf_pub = publisher::<msg::TfMessage>(&mut node, "/tf", ("tf2_msgs", "TFMessage"), &reliable());
+        let tf_static =
+            publisher::<msg::TfMessage>(&mut node, "/tf_static", ("tf2_msgs", "TFMessage"), &latched());
+        let people_pub =
+            publisher::<msg::People>(&mut node, "/people", ("people_msgs", "People"), &reliable());
+        let clock_pub = publisher::<msg::Clock>(&mut node, "/clock", ("rosgraph_msgs", "Clock"), &reliable());
+        let cost_sub = subscription::<msg::OccupancyGrid>(
+            &mut node,
+            "/stam/cost",
+            ("nav_msgs", "OccupancyGrid"),
+            &latched(),
+        );
+        tf_static
+            .publish(msg::TfMessage { transforms: vec![transform("map", "odom", 0.0, 0.0, 0.0)] })
+            .expect("tf_static");
+        // What goes over the wire at tick k: the robot where `stam play` had it, and the people
+        // of the world that walk no track.
+        let send = |k: usize| {
+            let r = want[k].robot;
+            tf_pub
+                .publish(msg::TfMessage {
+                    transforms: vec![transform("odom", "base_link", r.x, r.y, r.heading)],
+                })
+                .expect("tf");
+            let state = w.timeline.at(want[k].t).expect("state");
+            let walking: Vec<&str> = w
+                .timeline
+                .actors()
+                .iter()
+                .filter(|a| a.track.is_some())
+                .map(|a| a.entity.id.as_str())
+                .collect();
+            let people = state
+                .entities()
+                .iter()
+                .filter(|e| e.kind == stam::state::EntityKind::Person && !walking.contains(&e.id.as_str()))
+                .map(|e| msg::Person {
+                    name: e.id.clone(),
+                    position: msg::Point { x: e.pose.x, y: e.pose.y, z: 0.0 },
+                    velocity: msg::Point { x: e.velocity.x, y: e.velocity.y, z: 0.0 },
+                    reliability: 1.0,
+                    ..Default::default()
+                })
+                .collect();
+            people_pub
+                .publish(msg::People {
+                    header: msg::Header { frame_id: "map".into(), ..Default::default() },
+                    people,
+                })
+                .expect("people");
+        };
+        // The node is up once its latched cost map arrives; a second more of inputs lets every
+        // endpoint match before the first tick.
+        let t0 = Instant::now();
+        while cost_sub.take().ok().flatten().is_none() {
+            assert!(t0.elapsed() < Duration::from_secs(20), "{world}: the node's /stam/cost never came");
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        for _ in 0..10 {
+            send(0);
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        let mut got = Vec::new();
+        for (k, line) in want.iter().enumerate() {
+            send(k);
+            std::thread::sleep(Duration::from_millis(30));
+            let clock = msg::Clock { clock: msg::Time::from_seconds(line.t) };
+            // Sent again until the node ticks (the first one may meet no matched reader).
+            let tick = loop {
+                clock_pub.publish(clock).expect("clock");
+                match rx.recv_timeout(Duration::from_millis(500)) {
+                    Ok(r) => break r,
+                    Err(_) => assert!(
+                        got.len() == k && t0.elapsed() < Duration::from_secs(60),
+                        "{world}: no tick at t = {}",
+                        line.t
+                    ),
+                }
+            };
+            got.push(tick);
+        }
+        let _ = child.kill();
+        let out = child.wait_with_output().expect("stam ros ends");
+        let err = String::from_utf8_lossy(&out.stderr);
+        for (a, b) in want.iter().zip(&got) {
+            assert!((a.t - b.t).abs() < 1e-6, "{world}: tick at t = {} met t = {}\n{err}", a.t, b.t);
+            let same = match (a.goal, b.goal) {
+                (Some(p), Some(q)) => {
+                    (p.x - q.x).abs() < 1e-9
+                        && (p.y - q.y).abs() < 1e-9
+                        && (p.heading - q.heading).abs() < 1e-6
+                }
+                (None, None) => true,
+                _ => false,
+            };
+            assert!(
+                same,
+                "{world} at t = {}: stam play β {:?}, the node β {:?} ({:?})\n{err}",
+                a.t, a.goal, b.goal, b.reason
+            );
+        }
+        assert!(got.iter().all(|r| r.goal.is_some()), "{world}: a tick without β");
+    }
+}

@@ -6,8 +6,8 @@ use anyhow::Result;
 use clap::Args;
 use stam::formats::topics::TopicTree;
 use stam::live::{Drive, MAX_RATE, MAX_TICKS, MIN_RATE, PlayOptions, RobotMode, Schedule, ScheduleError};
-use stam::timeline::MAX_TIME;
 use stam::report::{SummaryLine, TickReport};
+use stam::timeline::MAX_TIME;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -65,7 +65,11 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
     let w = stam::world::load(&a.world).map_err(bad_at)?;
     let schedule = Schedule::over(&w.timeline, w.time, a.from, a.to, a.rate).map_err(schedule_error)?;
     let options = PlayOptions {
-        mode: if a.robot == "fixed" { RobotMode::Fixed } else { RobotMode::Drive(Drive { speed: a.speed, ..Drive::default() }) },
+        mode: if a.robot == "fixed" {
+            RobotMode::Fixed
+        } else {
+            RobotMode::Drive(Drive { speed: a.speed, ..Drive::default() })
+        },
         switch_margin: a.margin,
         full: a.full,
         horizon: a.horizon,
@@ -191,13 +195,16 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-
 /// A schedule's error in the words of the command line.
 pub(crate) fn schedule_error(e: ScheduleError) -> anyhow::Error {
     bad(match e {
-        ScheduleError::Rate(r) => format!("--rate must be in [{MIN_RATE}, {MAX_RATE}] ticks per second, got {r}"),
+        ScheduleError::Rate(r) => {
+            format!("--rate must be in [{MIN_RATE}, {MAX_RATE}] ticks per second, got {r}")
+        }
         ScheduleError::NotFinite(from, to) => format!("--from and --to must be finite, got {from} and {to}"),
-        ScheduleError::Range(from, to) => format!("--from and --to must be within ±{MAX_TIME:e} s, got {from} and {to}"),
+        ScheduleError::Range(from, to) => {
+            format!("--from and --to must be within ±{MAX_TIME:e} s, got {from} and {to}")
+        }
         ScheduleError::Reversed(from, to) => format!("--to ({to}) comes before --from ({from})"),
         ScheduleError::TooMany { from, to, rate, count } => format!(
             "--from {from} --to {to} at --rate {rate} makes {count:.0} ticks; at most {MAX_TICKS} (a shorter span or a lower rate)"

@@ -119,7 +119,8 @@ pub fn ros(a: RosArgs) -> Result<ExitCode> {
         if a.json && out_err.is_none() {
             use std::io::Write as _;
             let line = serde_json::to_string(&TickReport::of(&step.tick, areas, step.robot));
-            let written = line.map_err(std::io::Error::other).and_then(|l| writeln!(std::io::stdout().lock(), "{l}"));
+            let written =
+                line.map_err(std::io::Error::other).and_then(|l| writeln!(std::io::stdout().lock(), "{l}"));
             if let Err(e) = written {
                 out_err = Some(e);
             }

@@ -129,7 +129,15 @@ pub fn play(w: &World, world_path: &Path, p: Play) -> Result<ExitCode> {
         let t = s.time(k);
         let step = player.step(t)?;
         if p.json {
-            say!("{}", serde_json::to_string(&TeamTickReport::of(player.ids(), &step.tick, space.len(), &step.poses))?)?;
+            say!(
+                "{}",
+                serde_json::to_string(&TeamTickReport::of(
+                    player.ids(),
+                    &step.tick,
+                    space.len(),
+                    &step.poses
+                ))?
+            )?;
         }
         if let Some(anim) = anim.as_mut()
             && k % every == 0
