@@ -27,6 +27,7 @@ mod summary;
 
 pub use anticipate::{Ahead, ConstantVelocity, Horizon, MotionModel, anticipate, predicted_states};
 pub use drive::{Drive, RobotMode};
+pub(crate) use player::check_step;
 pub use player::{MAX_RATE, MAX_TICKS, MIN_RATE, PlayOptions, Player, Schedule, ScheduleError, Step};
 pub use sight::Sight;
 pub use summary::{Figures, RunSummary, band_of};

@@ -184,6 +184,15 @@ impl PlayOptions {
     }
 }
 
+/// Checks a driving robot's time step between two steps: finite and > 0 seconds.
+pub(crate) fn check_step(dt: f64) -> Result<(), Error> {
+    if dt.is_finite() && dt > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::Parameter(format!("the time step must be finite and > 0 s, got {dt}")))
+    }
+}
+
 /// One step of a player: the tick, and the robot's pose it was made from.
 #[derive(Debug, Clone)]
 pub struct Step {
@@ -247,9 +256,7 @@ impl<'a> Player<'a> {
         robot: Pose2,
     ) -> Result<Self, Error> {
         let params = options.live_params()?;
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(Error::Parameter(format!("the time step must be finite and > 0 s, got {dt}")));
-        }
+        check_step(dt)?;
         let people = PeopleTracker::seeded(0.0, &timeline.entities_at_rest());
         Ok(Self {
             live: Live::with_tasks(space, cost, tasks, params)?,
@@ -348,9 +355,13 @@ impl<'a> Player<'a> {
     pub fn figures(&self) -> Figures {
         self.run.figures(self.band)
     }
+    /// Goal switches so far.
+    pub fn switches(&self) -> usize {
+        self.run.switches()
+    }
     /// Mean tick time so far, milliseconds.
     pub fn mean_tick_ms(&self) -> f64 {
-        let n = self.figures().ticks;
+        let n = self.run.ticks();
         if n == 0 { 0.0 } else { self.total_ms / n as f64 }
     }
 }

@@ -106,6 +106,16 @@ impl RunSummary {
         }
     }
 
+    /// Goal switches so far (as [`Figures::goal_switches`], without building the figures).
+    pub fn switches(&self) -> usize {
+        self.switches
+    }
+
+    /// Ticks so far.
+    pub fn ticks(&self) -> usize {
+        self.ticks
+    }
+
     /// The figures so far.
     pub fn figures(&self, band: Option<(f64, f64)>) -> Figures {
         let seconds = self.first.map_or(0.0, |f| self.last - f);

@@ -84,9 +84,7 @@ impl<'a> TeamPlayer<'a> {
                 poses.len()
             )));
         }
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(Error::Parameter(format!("the time step must be finite and > 0 s, got {dt}")));
-        }
+        crate::live::check_step(dt)?;
         let n = poses.len();
         let people = PeopleTracker::seeded(0.0, &timeline.entities_at_rest());
         Ok(Self {

@@ -57,6 +57,18 @@ fn transform(parent: &str, child: &str, x: f64, y: f64, yaw: f64) -> msg::Transf
     }
 }
 
+/// `stam ros ARGS` from the crate's folder, its output piped.
+fn spawn_node(args: &[&str]) -> std::process::Child {
+    std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
+        .arg("ros")
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("stam ros starts")
+}
+
 fn person(name: &str, x: f64, y: f64, vx: f64) -> msg::Person {
     msg::Person {
         name: name.into(),
@@ -74,23 +86,16 @@ fn the_node_follows_a_person_over_dds_and_skips_bad_input() {
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let world = stam::world::load(&root.join("worlds/apartment.ron")).expect("world");
     let stam::world::Built::Grid(grid) = &world.spaces[0].1 else { panic!("a grid") };
-    let child = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
-        .args([
-            "ros",
-            "worlds/apartment.ron",
-            "--duration",
-            "12",
-            "--domain",
-            &domain.to_string(),
-            "--goal-topic",
-            "/goal_pose",
-            "--json",
-        ])
-        .current_dir(&root)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("stam ros starts");
+    let child = spawn_node(&[
+        "worlds/apartment.ron",
+        "--duration",
+        "12",
+        "--domain",
+        &domain.to_string(),
+        "--goal-topic",
+        "/goal_pose",
+        "--json",
+    ]);
 
     let ctx = Context::with_options(ContextOptions::new().domain_id(domain)).expect("context");
     let mut node = ctx
@@ -267,26 +272,19 @@ fn the_node_on_sim_time_gives_stam_plays_goal_at_every_tick() {
         let want = play_lines(&root, &format!("worlds/{world}"), 3.0);
         let w = stam::world::load(&root.join("worlds").join(world)).expect("world");
         let domain = 60 + n as u16;
-        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
-            .args([
-                "ros",
-                &format!("worlds/{world}"),
-                "--use-sim-time",
-                "--rate",
-                "10",
-                "--robot-speed",
-                "0.5",
-                "--duration",
-                "60",
-                "--domain",
-                &domain.to_string(),
-                "--json",
-            ])
-            .current_dir(&root)
-            .stdout(std::process::Stdio::piped())
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .expect("stam ros starts");
+        let mut child = spawn_node(&[
+            &format!("worlds/{world}"),
+            "--use-sim-time",
+            "--rate",
+            "10",
+            "--robot-speed",
+            "0.5",
+            "--duration",
+            "60",
+            "--domain",
+            &domain.to_string(),
+            "--json",
+        ]);
         let stdout = child.stdout.take().expect("stdout");
         let (tx, rx) = std::sync::mpsc::channel::<stam::report::TickReport>();
         std::thread::spawn(move || {

@@ -109,7 +109,7 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
         let t = schedule.time(k);
         let step = player.step(t)?;
         let tick = &step.tick;
-        times.push((t, tick.times.total, player.figures().goal_switches as f64));
+        times.push((t, tick.times.total, player.switches() as f64));
         if a.json {
             say!("{}", serde_json::to_string(&TickReport::of(tick, space.len(), step.robot))?)?;
         }
