@@ -175,17 +175,17 @@ fn filter_info_text() -> String {
 /// each message logged at its header's stamp.
 impl super::topics::Sink for Bag {
     type Error = FormatError;
-    fn grid(&mut self, topic: &str, m: &msg::OccupancyGrid) -> Result<(), FormatError> {
-        self.write(topic, "nav_msgs/msg/OccupancyGrid", grid_text, &m.header.stamp, m)
+    fn grid(&mut self, topic: &str, m: msg::OccupancyGrid) -> Result<(), FormatError> {
+        self.write(topic, "nav_msgs/msg/OccupancyGrid", grid_text, &m.header.stamp, &m)
     }
-    fn pose(&mut self, topic: &str, m: &msg::PoseStamped) -> Result<(), FormatError> {
-        self.write(topic, "geometry_msgs/msg/PoseStamped", pose_stamped_text, &m.header.stamp, m)
+    fn pose(&mut self, topic: &str, m: msg::PoseStamped) -> Result<(), FormatError> {
+        self.write(topic, "geometry_msgs/msg/PoseStamped", pose_stamped_text, &m.header.stamp, &m)
     }
-    fn path(&mut self, topic: &str, m: &msg::Path) -> Result<(), FormatError> {
-        self.write(topic, "nav_msgs/msg/Path", path_text, &m.header.stamp, m)
+    fn path(&mut self, topic: &str, m: msg::Path) -> Result<(), FormatError> {
+        self.write(topic, "nav_msgs/msg/Path", path_text, &m.header.stamp, &m)
     }
-    fn filter_info(&mut self, topic: &str, m: &msg::CostmapFilterInfo) -> Result<(), FormatError> {
-        self.write(topic, "nav2_msgs/msg/CostmapFilterInfo", filter_info_text, &m.header.stamp, m)
+    fn filter_info(&mut self, topic: &str, m: msg::CostmapFilterInfo) -> Result<(), FormatError> {
+        self.write(topic, "nav2_msgs/msg/CostmapFilterInfo", filter_info_text, &m.header.stamp, &m)
     }
 }
 

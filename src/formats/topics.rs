@@ -41,14 +41,14 @@ pub const ROBOT: &str = "/stam/robot";
 pub trait Sink {
     /// What a write can fail with.
     type Error;
-    /// Writes a grid.
-    fn grid(&mut self, topic: &str, m: &OccupancyGrid) -> Result<(), Self::Error>;
+    /// Writes a grid (the message is the sink's: a publisher sends it without a copy).
+    fn grid(&mut self, topic: &str, m: OccupancyGrid) -> Result<(), Self::Error>;
     /// Writes a pose.
-    fn pose(&mut self, topic: &str, m: &PoseStamped) -> Result<(), Self::Error>;
+    fn pose(&mut self, topic: &str, m: PoseStamped) -> Result<(), Self::Error>;
     /// Writes a path.
-    fn path(&mut self, topic: &str, m: &Path) -> Result<(), Self::Error>;
+    fn path(&mut self, topic: &str, m: Path) -> Result<(), Self::Error>;
     /// Writes costmap filter info.
-    fn filter_info(&mut self, topic: &str, m: &CostmapFilterInfo) -> Result<(), Self::Error>;
+    fn filter_info(&mut self, topic: &str, m: CostmapFilterInfo) -> Result<(), Self::Error>;
 }
 
 /// A ROS topic name from free text: letters, digits and `_`, not starting with a digit.
@@ -203,7 +203,7 @@ impl TopicTree {
         cost: &[f32],
     ) -> Result<(), S::Error> {
         self.first = true;
-        sink.grid(COST, &msg::occupancy_grid(grid, cost, t, &self.frame))?;
+        sink.grid(COST, msg::occupancy_grid(grid, cost, t, &self.frame))?;
         let info = CostmapFilterInfo {
             header: msg::Header { stamp: msg::Time::from_seconds(t), frame_id: self.frame.clone() },
             filter_type: 0,
@@ -211,33 +211,33 @@ impl TopicTree {
             base: 0.0,
             multiplier: 1.0,
         };
-        sink.filter_info(FILTER_INFO, &info)
+        sink.filter_info(FILTER_INFO, info)
     }
 
     /// One tick over `grid`: what changed, as the table of the module says.
     pub fn tick<S: Sink>(&mut self, sink: &mut S, grid: &GridSpace, f: &Frame) -> Result<(), S::Error> {
         let c = if std::mem::take(&mut self.first) { Changes::ALL } else { f.changes };
         let (t, frame) = (f.t, self.frame.as_str());
-        sink.pose(ROBOT, &msg::pose_stamped(f.robot, t, frame))?;
+        sink.pose(ROBOT, msg::pose_stamped(f.robot, t, frame))?;
         let Some(task) = f.task else { return Ok(()) };
         let root = task_topic(task);
         if let (Some(goal), true) = (f.goal, c.goal) {
-            sink.pose(&format!("{root}/goal"), &msg::pose_stamped(goal, t, frame))?;
+            sink.pose(&format!("{root}/goal"), msg::pose_stamped(goal, t, frame))?;
         }
         if let (Some(areas), true) = (f.path, c.goal || c.path) {
             let poses = path_poses(grid, areas, f.goal.map(|g| g.heading));
-            sink.path(&format!("{root}/path"), &msg::path(&poses, t, frame))?;
+            sink.path(&format!("{root}/path"), msg::path(&poses, t, frame))?;
         }
         if c.maps {
-            sink.grid(&format!("{root}/composed"), &msg::occupancy_grid(grid, f.maps.composed(), t, frame))?;
-            sink.grid(&format!("{root}/gain"), &msg::occupancy_grid(grid, f.maps.gain(), t, frame))?;
+            sink.grid(&format!("{root}/composed"), msg::occupancy_grid(grid, f.maps.composed(), t, frame))?;
+            sink.grid(&format!("{root}/gain"), msg::occupancy_grid(grid, f.maps.gain(), t, frame))?;
             let mask: Vec<f32> = f.maps.blocked().iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
-            sink.grid(KEEPOUT_MASK, &msg::occupancy_grid(grid, &mask, t, frame))?;
+            sink.grid(KEEPOUT_MASK, msg::occupancy_grid(grid, &mask, t, frame))?;
         }
         if self.layers && c.layers {
             for (i, layer) in f.config.layers.iter().enumerate() {
                 if let Some(values) = f.maps.layer(i) {
-                    sink.grid(&layer_topic(layer, task), &msg::occupancy_grid(grid, &values, t, frame))?;
+                    sink.grid(&layer_topic(layer, task), msg::occupancy_grid(grid, &values, t, frame))?;
                 }
             }
         }
@@ -251,19 +251,19 @@ pub struct Topics(pub Vec<String>);
 
 impl Sink for Topics {
     type Error = std::convert::Infallible;
-    fn grid(&mut self, topic: &str, _: &OccupancyGrid) -> Result<(), Self::Error> {
+    fn grid(&mut self, topic: &str, _: OccupancyGrid) -> Result<(), Self::Error> {
         self.0.push(topic.into());
         Ok(())
     }
-    fn pose(&mut self, topic: &str, _: &PoseStamped) -> Result<(), Self::Error> {
+    fn pose(&mut self, topic: &str, _: PoseStamped) -> Result<(), Self::Error> {
         self.0.push(topic.into());
         Ok(())
     }
-    fn path(&mut self, topic: &str, _: &Path) -> Result<(), Self::Error> {
+    fn path(&mut self, topic: &str, _: Path) -> Result<(), Self::Error> {
         self.0.push(topic.into());
         Ok(())
     }
-    fn filter_info(&mut self, topic: &str, _: &CostmapFilterInfo) -> Result<(), Self::Error> {
+    fn filter_info(&mut self, topic: &str, _: CostmapFilterInfo) -> Result<(), Self::Error> {
         self.0.push(topic.into());
         Ok(())
     }

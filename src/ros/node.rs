@@ -475,20 +475,20 @@ impl OnNode<'_> {
 
 impl Sink for OnNode<'_> {
     type Error = std::convert::Infallible;
-    fn grid(&mut self, topic: &str, m: &OccupancyGrid) -> Result<(), Self::Error> {
-        let r = self.out.grids.publish(self.node, topic, &qos_latched(), m.clone());
+    fn grid(&mut self, topic: &str, m: OccupancyGrid) -> Result<(), Self::Error> {
+        let r = self.out.grids.publish(self.node, topic, &qos_latched(), m);
         self.report(r)
     }
-    fn pose(&mut self, topic: &str, m: &msg::PoseStamped) -> Result<(), Self::Error> {
-        let r = self.out.poses.publish(self.node, topic, &qos_latched(), m.clone());
+    fn pose(&mut self, topic: &str, m: msg::PoseStamped) -> Result<(), Self::Error> {
+        let r = self.out.poses.publish(self.node, topic, &qos_latched(), m);
         self.report(r)
     }
-    fn path(&mut self, topic: &str, m: &msg::Path) -> Result<(), Self::Error> {
-        let r = self.out.paths.publish(self.node, topic, &qos_latched(), m.clone());
+    fn path(&mut self, topic: &str, m: msg::Path) -> Result<(), Self::Error> {
+        let r = self.out.paths.publish(self.node, topic, &qos_latched(), m);
         self.report(r)
     }
-    fn filter_info(&mut self, topic: &str, m: &CostmapFilterInfo) -> Result<(), Self::Error> {
-        let r = self.out.infos.publish(self.node, topic, &qos_latched(), m.clone());
+    fn filter_info(&mut self, topic: &str, m: CostmapFilterInfo) -> Result<(), Self::Error> {
+        let r = self.out.infos.publish(self.node, topic, &qos_latched(), m);
         self.report(r)
     }
 }
