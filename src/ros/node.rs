@@ -377,6 +377,20 @@ pub fn run(
                 first = true;
             }
             let t = now(p, &received);
+            // The simulated clock jumped back (a looped bag): as ROS does, start afresh, with
+            // the loop, its kept maps and the people seen.
+            if p.use_sim_time
+                && let Some(l) = last_sim
+                && t < l - 1e-9
+            {
+                log(&format!(
+                    "/clock jumped back from {l:.3} to {t:.3} s: the loop and the people start afresh"
+                ));
+                robot = player.robot();
+                people = PeopleTracker::seeded(p.person_timeout, &world.timeline.entities_at_rest());
+                received.clock_arrived = true;
+                continue 'maps;
+            }
             let due = if p.use_sim_time {
                 // As a ROS timer on sim time: a period of simulated time since the last tick.
                 let moved = last_sim.is_none_or(|l| t >= l + 1.0 / p.rate - 1e-9);

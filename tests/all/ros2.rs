@@ -364,7 +364,7 @@ fn the_node_on_sim_time_gives_stam_plays_goal_at_every_tick() {
         let mut got = Vec::new();
         for (k, line) in want.iter().enumerate() {
             send(k);
-            std::thread::sleep(Duration::from_millis(30));
+            std::thread::sleep(Duration::from_millis(60));
             let clock = msg::Clock { clock: msg::Time::from_seconds(line.t) };
             // Sent again until the node ticks (the first one may meet no matched reader).
             let tick = loop {
@@ -380,9 +380,21 @@ fn the_node_on_sim_time_gives_stam_plays_goal_at_every_tick() {
             };
             got.push(tick);
         }
+        // The clock jumps back to the first tick (a looped bag): the node starts afresh, so its
+        // β there is `stam play`'s first again.
+        if n == 0 {
+            send(0);
+            std::thread::sleep(Duration::from_millis(60));
+            clock_pub.publish(msg::Clock { clock: msg::Time::from_seconds(want[0].t) }).expect("clock");
+            let again = rx.recv_timeout(Duration::from_secs(5)).expect("a tick after the clock jumped back");
+            assert!((again.t - want[0].t).abs() < 1e-6 && again.goal == want[0].goal, "{again:?}");
+        }
         let _ = child.kill();
         let out = child.wait_with_output().expect("stam ros ends");
         let err = String::from_utf8_lossy(&out.stderr);
+        if n == 0 {
+            assert!(err.contains("/clock jumped back"), "{err}");
+        }
         for (a, b) in want.iter().zip(&got) {
             assert!((a.t - b.t).abs() < 1e-6, "{world}: tick at t = {} met t = {}\n{err}", a.t, b.t);
             let same = match (a.goal, b.goal) {
