@@ -233,6 +233,31 @@ pub fn path(poses: &[Pose2], t: f64, frame: &str) -> Path {
 /// `values` (one per cell, in [0, 1]; NaN unknown) over `grid` as an OccupancyGrid:
 /// round(100·value), −1 where the value is NaN or the cell unknown.
 pub fn occupancy_grid(grid: &GridSpace, values: &[f32], t: f64, frame: &str) -> OccupancyGrid {
+    let data = values.iter().zip(grid.cells()).map(|(&v, &c)| occupancy(v, c)).collect();
+    grid_message(grid, data, t, frame)
+}
+
+/// A mask over `grid` as an OccupancyGrid: 100 where `mask` holds, 0 elsewhere, −1 where the
+/// map is unknown; encoded straight from the mask, with no map of floats in between.
+pub fn occupancy_mask(grid: &GridSpace, mask: &[bool], t: f64, frame: &str) -> OccupancyGrid {
+    let data = mask
+        .iter()
+        .zip(grid.cells())
+        .map(|(&m, &c)| {
+            if c == Occupancy::Unknown {
+                -1
+            } else if m {
+                100
+            } else {
+                0
+            }
+        })
+        .collect();
+    grid_message(grid, data, t, frame)
+}
+
+/// An OccupancyGrid over `grid` with cell values `data`.
+fn grid_message(grid: &GridSpace, data: Vec<i8>, t: f64, frame: &str) -> OccupancyGrid {
     let time = Time::from_seconds(t);
     let o = grid.origin();
     OccupancyGrid {
@@ -244,7 +269,7 @@ pub fn occupancy_grid(grid: &GridSpace, values: &[f32], t: f64, frame: &str) -> 
             height: grid.height() as u32,
             origin: pose(Pose2::new(o.x, o.y, grid.yaw())),
         },
-        data: values.iter().zip(grid.cells()).map(|(&v, &c)| occupancy(v, c)).collect(),
+        data,
     }
 }
 

@@ -10,16 +10,22 @@
 //! | `/stam/cost` | `nav_msgs/msg/OccupancyGrid` | once per map |
 //! | `/stam/costmap_filter_info` | `nav2_msgs/msg/CostmapFilterInfo` | once per map: type 0 (keepout), base 0, multiplier 1, naming the mask |
 //! | `/stam/robot` | `geometry_msgs/msg/PoseStamped` | every tick: the robot's pose the tick used |
-//! | `/stam/keepout_mask` | `nav_msgs/msg/OccupancyGrid` | the first tick and when A_E was recomposed: 100 where a constraint crops, 0 elsewhere |
-//! | `/stam/<kind>_<target>/composed` | `nav_msgs/msg/OccupancyGrid` | as the mask: A_E of the set, under the primary task |
-//! | `/stam/<kind>_<target>/gain` | `nav_msgs/msg/OccupancyGrid` | as the mask: m |
-//! | `/stam/<kind>_<target>/affordance/<layer>` | `nav_msgs/msg/OccupancyGrid` | with layers on: each A_E^i under its own task, the first tick and when layers changed |
+//! | `/stam/keepout_mask` | `nav_msgs/msg/OccupancyGrid` | the first tick and when the crop changed: 100 where a constraint crops, 0 elsewhere |
+//! | `/stam/<kind>_<target>/composed` | `nav_msgs/msg/OccupancyGrid` | the first tick, then when A_E changed, at most once per grid period: A_E of the set, under the primary task |
+//! | `/stam/<kind>_<target>/gain` | `nav_msgs/msg/OccupancyGrid` | with A_E: m |
+//! | `/stam/<kind>_<target>/affordance/<layer>` | `nav_msgs/msg/OccupancyGrid` | with layers on: each A_E^i under its own task, the first tick and when layers changed, at most once per grid period |
 //! | `/stam/<kind>_<target>/goal` | `geometry_msgs/msg/PoseStamped` | the first tick and when β changed |
 //! | `/stam/<kind>_<target>/path` | `nav_msgs/msg/Path` | the first tick, when β changed and when replanned; the last pose faces as β |
 //!
 //! A tick with no active task writes only `/stam/robot`. Every message is stamped with the
 //! tick's time and framed in the tree's global frame (`map` by default). Grids are 0–100,
 //! −1 where unknown or NaN ([`msg::occupancy_grid`]).
+//!
+//! The grid period ([`TopicTree::with_grid_period`]) bounds how often the full-size maps A_E,
+//! m and A_E^i go out: a change is written at once when the period since the last write has
+//! passed, else at the first tick after it (a change is never lost, only delayed). β, the
+//! path, the robot and the mask, which nav2 acts on, follow every tick. A bag writes every
+//! change (period 0); the node, at most once a second by default (`--grid-rate`).
 
 use crate::formats::msg::{self, CostmapFilterInfo, OccupancyGrid, Path, PoseStamped};
 use crate::geom::Pose2;
@@ -185,12 +191,50 @@ pub struct TopicTree {
     pub layers: bool,
     /// No tick written since the last map: the next one writes everything.
     first: bool,
+    /// Least time between two writes of the full-size maps, seconds (0: every change).
+    grid_period: f64,
+    /// When A_E and m, and the layers, were last written.
+    grids_at: Option<f64>,
+    layers_at: Option<f64>,
+    /// Changes not yet written: of A_E and m, of the layers.
+    grids_due: bool,
+    layers_due: bool,
+    /// The keepout mask last written (kept in place: no allocation per tick).
+    mask: Vec<bool>,
 }
 
 impl TopicTree {
     /// A tree in frame `frame`, with or without the layers.
     pub fn new(frame: impl Into<String>, layers: bool) -> Self {
-        Self { frame: frame.into(), layers, first: true }
+        Self {
+            frame: frame.into(),
+            layers,
+            first: true,
+            grid_period: 0.0,
+            grids_at: None,
+            layers_at: None,
+            grids_due: false,
+            layers_due: false,
+            mask: Vec::new(),
+        }
+    }
+
+    /// The full-size maps (A_E, m, each A_E^i) written at most once per `seconds` (a change is
+    /// delayed to the first tick after the period, never lost); 0 or less: every change.
+    pub fn with_grid_period(mut self, seconds: f64) -> Self {
+        self.grid_period = if seconds.is_finite() { seconds.max(0.0) } else { 0.0 };
+        self
+    }
+
+    /// No mask written since the last map.
+    fn first_mask(&self) -> bool {
+        self.mask.is_empty()
+    }
+
+    /// Whether maps last written at `at` may be written again at `t`.
+    fn period_over(&self, at: Option<f64>, t: f64) -> bool {
+        // A clock that went back counts as a period over.
+        at.is_none_or(|a| t < a || t - a >= self.grid_period - 1e-9)
     }
 
     /// A new map E and its cost: [`COST`] and [`FILTER_INFO`]; the next tick writes every
@@ -228,18 +272,27 @@ impl TopicTree {
             let poses = path_poses(grid, areas, f.goal.map(|g| g.heading));
             sink.path(&format!("{root}/path"), msg::path(&poses, t, frame))?;
         }
-        if c.maps {
+        // The mask when the crop itself changed (A_E may change where nothing is cropped).
+        let blocked = f.maps.blocked();
+        if c.maps && (self.first_mask() || self.mask != blocked) {
+            sink.grid(KEEPOUT_MASK, msg::occupancy_mask(grid, blocked, t, frame))?;
+            self.mask.clear();
+            self.mask.extend_from_slice(blocked);
+        }
+        self.grids_due |= c.maps;
+        if self.grids_due && self.period_over(self.grids_at, t) {
             sink.grid(&format!("{root}/composed"), msg::occupancy_grid(grid, f.maps.composed(), t, frame))?;
             sink.grid(&format!("{root}/gain"), msg::occupancy_grid(grid, f.maps.gain(), t, frame))?;
-            let mask: Vec<f32> = f.maps.blocked().iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
-            sink.grid(KEEPOUT_MASK, msg::occupancy_grid(grid, &mask, t, frame))?;
+            (self.grids_due, self.grids_at) = (false, Some(t));
         }
-        if self.layers && c.layers {
+        self.layers_due |= self.layers && c.layers;
+        if self.layers_due && self.period_over(self.layers_at, t) {
             for (i, layer) in f.config.layers.iter().enumerate() {
                 if let Some(values) = f.maps.layer(i) {
                     sink.grid(&layer_topic(layer, task), msg::occupancy_grid(grid, &values, t, frame))?;
                 }
             }
+            (self.layers_due, self.layers_at) = (false, Some(t));
         }
         Ok(())
     }
@@ -272,6 +325,79 @@ impl Sink for Topics {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn full_size_maps_go_out_at_most_once_per_period_and_no_change_is_lost() {
+        use crate::space::Space;
+        let grid = GridSpace::from_ascii(&["...", "..."], 1.0, crate::geom::Point2::new(0.0, 0.0), ".", "")
+            .expect("a grid");
+        let n = grid.len();
+        let out = Outcome {
+            layers: Vec::new(),
+            composed: crate::map::AreaMap::filled(n, 0.5),
+            gain: crate::map::AreaMap::filled(n, 0.5),
+            blocked: vec![false; n],
+            goal: Err(crate::select::NoGoal::Invalid("none".into())),
+            path: None,
+            affordance_time: Default::default(),
+            decision_time: Default::default(),
+        };
+        let config = Config::new(Vec::new());
+        let task = Task::new(crate::state::TaskKind::Follow, "alice");
+        // Ticks at 10 Hz for 2 s; A_E changes at every tick, then only at t = 1.25.
+        let run = |changing: &dyn Fn(f64) -> bool| {
+            let mut tree = TopicTree::new("map", false).with_grid_period(1.0);
+            let mut sink = Topics::default();
+            let mut at = Vec::new();
+            for k in 0..=20 {
+                let t = k as f64 * 0.1;
+                let before = sink.0.len();
+                let f = Frame {
+                    t,
+                    task: Some(&task),
+                    robot: Pose2::default(),
+                    goal: None,
+                    path: None,
+                    config: &config,
+                    maps: MapsOf::Once(&out),
+                    changes: Changes { maps: changing(t), ..Changes::default() },
+                };
+                tree.tick(&mut sink, &grid, &f).expect("no error");
+                if sink.0[before..].iter().any(|s| s.ends_with("/composed")) {
+                    at.push(k);
+                }
+                let masks = sink.0[before..].iter().filter(|s| *s == KEEPOUT_MASK).count();
+                assert_eq!(masks, usize::from(k == 0), "the crop never changes: the mask once");
+            }
+            at
+        };
+        assert_eq!(run(&|_| true), [0, 10, 20], "every change, once a second");
+        assert_eq!(
+            run(&|t| (t - 1.2).abs() < 1e-9),
+            [0, 12],
+            "a lone change at once when the period is over"
+        );
+        assert_eq!(run(&|t| (t - 0.3).abs() < 1e-9), [0, 10], "a change within the period waits for its end");
+        // A crop that changes goes out at once, whatever the period.
+        let mut cropped = out.clone();
+        cropped.blocked[0] = true;
+        let mut tree = TopicTree::new("map", false).with_grid_period(1.0);
+        let mut sink = Topics::default();
+        for (k, o) in [&out, &out, &cropped, &cropped, &out].into_iter().enumerate() {
+            let f = Frame {
+                t: k as f64 * 0.1,
+                task: Some(&task),
+                robot: Pose2::default(),
+                goal: None,
+                path: None,
+                config: &config,
+                maps: MapsOf::Once(o),
+                changes: Changes { maps: true, ..Changes::default() },
+            };
+            tree.tick(&mut sink, &grid, &f).expect("no error");
+        }
+        assert_eq!(sink.0.iter().filter(|s| *s == KEEPOUT_MASK).count(), 3, "{:?}", sink.0);
+    }
 
     #[test]
     fn topic_names_are_ros_names() {

@@ -8,7 +8,7 @@
 //! | `/tf` in, `/tf_static` in | `tf2_msgs/msg/TFMessage` | best effort; reliable, transient local | the robot's pose: global frame → … → base frame |
 //! | `/stam/tasks` in | `std_msgs/msg/String` | reliable | τ(t) in the world's RON syntax; a bad list is logged, the previous one kept |
 //! | `/clock` in (`--use-sim-time`) | `rosgraph_msgs/msg/Clock` | best effort | the time |
-//! | the `/stam` tree out ([`crate::formats::topics`]) | as there | reliable, transient local, depth 1 | what `stam play --bag` records, on the same changes |
+//! | the `/stam` tree out ([`crate::formats::topics`]) | as there | reliable, transient local, depth 1 | what `stam play --bag` records, on the same changes; A_E, m and A_E^i at most at `grid_rate` |
 //! | `--goal-topic` out (off) | `geometry_msgs/msg/PoseStamped` | reliable, volatile | β when it changes, for nav2's `bt_navigator` (`/goal_pose`) |
 //!
 //! s_E(t) is the world's timeline at t with the people the tracker reported
@@ -87,6 +87,9 @@ pub struct NodeParams {
     pub person_timeout: f64,
     /// Publish every A_E^i too (one grid per layer and tick it changes).
     pub layers: bool,
+    /// The full-size maps (A_E, m, each A_E^i) go out at most this often, per second, when they
+    /// change; β, the path, the robot and the keepout mask follow every tick.
+    pub grid_rate: f64,
     /// The loop's options: δ, the horizon and the robot's speed for it. The robot does not
     /// drive here (its pose comes from TF): the mode is [`RobotMode::Fixed`].
     pub play: PlayOptions,
@@ -107,6 +110,7 @@ impl Default for NodeParams {
             use_sim_time: false,
             person_timeout: 1.0,
             layers: false,
+            grid_rate: 1.0,
             play: PlayOptions { mode: RobotMode::Fixed, ..PlayOptions::default() },
         }
     }
@@ -123,6 +127,12 @@ impl NodeParams {
         let bad = |m: String| Err(RosError::Parameter(m));
         if !(self.rate.is_finite() && self.rate > 0.0 && self.rate <= MAX_RATE) {
             return bad(format!("rate must be in (0, {MAX_RATE}] ticks per second, got {}", self.rate));
+        }
+        if !(self.grid_rate.is_finite() && self.grid_rate > 0.0 && self.grid_rate <= MAX_RATE) {
+            return bad(format!(
+                "grid rate must be in (0, {MAX_RATE}] grids per second, got {}",
+                self.grid_rate
+            ));
         }
         if let Some(d) = self.duration
             && !(d.is_finite() && (0.0..=MAX_DURATION).contains(&d))
@@ -331,7 +341,7 @@ pub fn run(
             }
         }
         let Some((grid, cost)) = current.as_ref() else { continue };
-        let mut tree = TopicTree::new(p.global_frame.clone(), p.layers);
+        let mut tree = TopicTree::new(p.global_frame.clone(), p.layers).with_grid_period(1.0 / p.grid_rate);
         if let Err(e) = tree.map(&mut out.on(&mut node, log), now(p, &received), grid, cost) {
             match e {}
         }

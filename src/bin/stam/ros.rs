@@ -50,6 +50,11 @@ pub struct RosArgs {
     /// Also publish every A_E^i, under its task (one grid per layer and change).
     #[arg(long)]
     layers: bool,
+    /// The full-size maps (A_E, the gain, each A_E^i) go out when they change, at most this
+    /// many times per second, in (0, 1000]; β, the path, the robot and the keepout mask follow
+    /// every tick.
+    #[arg(long, default_value_t = 1.0)]
+    grid_rate: f64,
     /// δ: a new goal replaces the current one only when its gain is higher by more than this.
     #[arg(long, default_value_t = 0.05)]
     margin: f32,
@@ -97,6 +102,7 @@ pub fn ros(a: RosArgs) -> Result<ExitCode> {
         use_sim_time: a.use_sim_time,
         person_timeout: a.person_timeout,
         layers: a.layers,
+        grid_rate: a.grid_rate,
         play: PlayOptions {
             mode: RobotMode::Fixed,
             switch_margin: a.margin,
