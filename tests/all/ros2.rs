@@ -219,34 +219,28 @@ fn the_node_follows_a_person_over_dds_and_skips_bad_input() {
     assert!(lines > 20, "{lines} ticks");
 }
 
-/// `--robot-speed` and `--grid-rate` are checked before the node opens a participant: exit 2, naming it. Ignored
-/// as the DDS tests are, so that a regression that did open one does so inside the loopback
-/// namespace (.ci/run).
+/// `--robot-speed` and `--grid-rate` are checked before the node opens a participant: exit 2,
+/// naming the parameter. Ignored as the DDS tests are, so that a regression that did open one
+/// does so inside the loopback namespace (.ci/run).
 #[test]
 #[ignore = "may open a DDS participant if the check regresses: run through ../shared/tools/loopback-netns.sh (.ci/run does)"]
 fn a_bad_robot_speed_is_refused_before_joining_the_graph() {
-    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    for bad in ["0", "-1", "11", "nan"] {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
-            .args(["ros", "worlds/apartment.ron", "--duration", "1", "--robot-speed", bad])
-            .current_dir(&root)
-            .output()
-            .expect("stam ros runs");
-        assert_eq!(out.status.code(), Some(2), "--robot-speed {bad}");
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains("robot_speed") && err.contains("(0, 10]"), "{err}");
-        assert!(!err.contains("joining domain"), "refused before joining: {err}");
-    }
-    for bad in ["0", "-1", "nan", "1e9"] {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
-            .args(["ros", "worlds/apartment.ron", "--duration", "1", "--grid-rate", bad])
-            .current_dir(&root)
-            .output()
-            .expect("stam ros runs");
-        assert_eq!(out.status.code(), Some(2), "--grid-rate {bad}");
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains("grid rate must be in (0, 1000]"), "{err}");
-        assert!(!err.contains("joining domain"), "refused before joining: {err}");
+    let cases = [
+        ("--robot-speed", ["0", "-1", "11", "nan"], "robot_speed", "(0, 10]"),
+        ("--grid-rate", ["0", "-1", "nan", "1e9"], "grid rate must be", "(0, 1000]"),
+    ];
+    for (flag, values, what, range) in cases {
+        for bad in values {
+            let out = std::process::Command::new(env!("CARGO_BIN_EXE_stam"))
+                .args(["ros", "worlds/apartment.ron", "--duration", "1", flag, bad])
+                .current_dir(env!("CARGO_MANIFEST_DIR"))
+                .output()
+                .expect("stam ros runs");
+            assert_eq!(out.status.code(), Some(2), "{flag} {bad}");
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(err.contains(what) && err.contains(range), "{flag} {bad}: {err}");
+            assert!(!err.contains("joining domain"), "refused before joining: {err}");
+        }
     }
 }
 
