@@ -223,6 +223,18 @@ impl Live {
     fn ticks(&self) -> usize {
         self.ticks
     }
+    /// The run's figures so far, as the summary line of `stam play --json` gives them: goal
+    /// switches, how long a β lasts, the band, and the social-navigation metrics under
+    /// HuNavSim's names (`intimate_space_intrusions`, `minimum_distance_to_people`, …); a
+    /// team's per robot (`robots`), with `reassignments` and `closest_goals_m`.
+    #[getter]
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v = self.cell.with_dependent(|_, p| match p {
+            PlayerOf::One(p) => serde_json::to_value(p.figures()),
+            PlayerOf::Team(p) => serde_json::to_value(p.figures()),
+        });
+        to_py(py, &v.map_err(|e| stam_err(e.to_string()))?)
+    }
     fn __repr__(&self) -> String {
         let o = self.cell.borrow_owner();
         format!(

@@ -158,6 +158,9 @@ class Live:
     @property
     def robots(self) -> list[tuple[float, float, float]]: ...
     @property
+    def summary(self) -> dict[str, Any]:
+        """The run's figures so far, as `stam play --json`'s summary line (HuNavSim's metrics among them)."""
+    @property
     def ticks(self) -> int: ...
 
 class GaussianMixture:

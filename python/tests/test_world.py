@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import stam
-from conftest import REPO, WORLDS, cli_json, play_ticks
+from conftest import REPO, WORLDS, cli_json, cli_json_lines, play_ticks
 
 # `World.run` takes one robot (test_a_team_world_runs_live_only); `Live` takes every world.
 TEAMS = {"team.ron"}
@@ -195,3 +195,33 @@ def test_people_fed_from_outside_give_stam_plays_goals(name):
     for want in lines:
         got = live.tick(people=people)
         assert without_times(got) == without_times(want), f"{name}, t = {want['t']}"
+
+
+def close(a, b):
+    """Equal records, numbers within 1e-9 (sums over a driven robot's poses may round apart
+    between builds of other optimisation levels)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(close(a[k], b[k]) for k in a)
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(close(x, y) for x, y in zip(a, b))
+    if isinstance(a, float) or isinstance(b, float):
+        return isinstance(a, (int, float)) and isinstance(b, (int, float)) and math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-9)
+    return a == b
+
+
+@pytest.mark.parametrize("name", ["apartment.ron", "team.ron"])
+def test_the_run_summary_and_its_social_metrics_equal_stam_plays(name):
+    path = WORLDS / name
+    world = stam.World.load(path)
+    lines = cli_json_lines("play", str(path), "--to", str(world.time + 2.0), "--rate", "10")
+    live = stam.Live(world, rate=10.0)
+    for _ in lines[:-1]:
+        live.tick()
+    want, got = lines[-1]["summary"], live.summary
+    assert close(got, want), (got, want)
+    one = got["robots"][0]["figures"] if name in TEAMS else got
+    for key in ("intimate_space_intrusions", "personal_space_intrusions", "social_space_intrusions",
+                "minimum_distance_to_people", "avg_closest_person", "time_not_moving", "path_length",
+                "cumulative_heading_changes"):
+        assert key in one, key
+    assert 0.0 <= one["intimate_space_intrusions"] + one["personal_space_intrusions"] + one["social_space_intrusions"] <= 100.0

@@ -23,6 +23,7 @@ mod anticipate;
 mod drive;
 mod player;
 mod sight;
+mod social;
 mod summary;
 
 pub use anticipate::{Ahead, ConstantVelocity, Horizon, MotionModel, anticipate, predicted_states};
@@ -30,6 +31,7 @@ pub use drive::{Drive, RobotMode};
 pub(crate) use player::check_step;
 pub use player::{MAX_RATE, MAX_TICKS, MIN_RATE, PlayOptions, Player, Schedule, ScheduleError, Step};
 pub use sight::Sight;
+pub use social::{Social, SocialFigures};
 pub use summary::{Figures, RunSummary, band_of};
 
 /// The horizon h, seconds, that `stam play` and the Python `Live` choose β for by default

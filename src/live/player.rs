@@ -272,6 +272,13 @@ impl<'a> Player<'a> {
         })
     }
 
+    /// The robot's radius, metres, for the social metrics of the run's figures (they measure
+    /// from its edge, as HuNavSim's evaluator does).
+    pub fn with_robot_radius(mut self, radius: f64) -> Self {
+        self.run = RunSummary::with_robot_radius(radius);
+        self
+    }
+
     /// People reported from outside stay present for `timeout` seconds after their last report
     /// (0, the default: only at the time they were reported for).
     pub fn with_person_timeout(mut self, timeout: f64) -> Self {

@@ -3,6 +3,7 @@
 //! task asks for.
 
 use super::Tick;
+use super::social::{Social, SocialFigures};
 use crate::geom::{Point2, Pose2};
 use crate::pipeline::Config;
 use crate::state::{Task, WorldState};
@@ -37,6 +38,7 @@ pub struct RunSummary {
     robot_errors: Vec<f64>,
     goal_errors: Vec<f64>,
     lowest: Option<f32>,
+    social: Social,
 }
 
 /// The figures, as reported.
@@ -66,12 +68,22 @@ pub struct Figures {
     /// The lowest A_E of β over the run (at or above the selection's threshold: every β was
     /// admissible when it was β).
     pub lowest_goal_likelihood: Option<f64>,
+    /// The social-navigation metrics of the robot's run, under HuNavSim's names
+    /// ([`super::social`]).
+    #[serde(flatten)]
+    pub social: SocialFigures,
 }
 
 impl RunSummary {
-    /// Nothing seen yet.
+    /// Nothing seen yet (a robot of radius 0 for the social metrics).
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// Nothing seen yet, for a robot of radius `radius` metres (the social metrics measure
+    /// from its edge).
+    pub fn with_robot_radius(radius: f64) -> Self {
+        Self { social: Social::new(radius), ..Self::default() }
     }
 
     /// Takes one tick, the state it was for and the robot's pose at it; `band` is the primary
@@ -104,6 +116,8 @@ impl RunSummary {
         if let (Some(b), Some(p)) = (band, target) {
             self.robot_errors.push(outside(b, robot.position().dist(p)));
         }
+        let people = state.entities().iter().filter(|e| e.kind == crate::state::EntityKind::Person);
+        self.social.observe(t, robot, people.map(|e| e.pose.position()));
     }
 
     /// Goal switches so far (as [`Figures::goal_switches`], without building the figures).
@@ -135,6 +149,7 @@ impl RunSummary {
             robot_band_error_m: band.and(mean(&self.robot_errors)),
             goal_band_error_m: band.and(mean(&self.goal_errors)),
             lowest_goal_likelihood: self.lowest.map(f64::from),
+            social: self.social.figures(),
             goal_band_error_max_m: band.and(
                 (!self.goal_errors.is_empty()).then(|| self.goal_errors.iter().copied().fold(0.0, f64::max)),
             ),

@@ -354,6 +354,7 @@ pub fn run(
             1.0 / p.rate,
             robot,
         )?
+        .with_robot_radius(world.footprint.circumscribed_radius)
         .with_people(std::mem::replace(&mut people, PeopleTracker::new(p.person_timeout)));
         if let Some((windows, layers)) = tasks.clone() {
             player.set_tasks(windows, layers)?;

@@ -86,6 +86,7 @@ impl<'a> TeamPlayer<'a> {
         }
         crate::live::check_step(dt)?;
         let n = poses.len();
+        let runs = team.members().iter().map(|m| RunSummary::with_robot_radius(m.radius)).collect();
         let people = PeopleTracker::seeded(0.0, &timeline.entities_at_rest());
         Ok(Self {
             team,
@@ -96,7 +97,7 @@ impl<'a> TeamPlayer<'a> {
             mode: options.mode,
             dt,
             poses,
-            runs: vec![RunSummary::new(); n],
+            runs,
             bands: vec![None; n],
             ticks: 0,
             reassignments: 0,

@@ -890,6 +890,7 @@ impl World {
             dt,
             self.robot,
         )
+        .map(|p| p.with_robot_radius(self.footprint.circumscribed_radius))
     }
 
     /// The player of the world's team on space `index` ([`crate::team::TeamPlayer`]).

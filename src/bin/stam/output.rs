@@ -64,3 +64,19 @@ pub(crate) fn timeline_chart(stem: &Path, times: &[(f64, f64, f64)]) -> Result<(
     )?;
     Ok(())
 }
+
+/// The social-navigation metrics of a run in one line (HuNavSim's, `stam::live::SocialFigures`).
+pub(crate) fn social_line(f: &stam::live::SocialFigures) -> String {
+    let closest =
+        f.minimum_distance_to_people.map_or("nobody near".to_string(), |d| format!("closest {d:.2} m"));
+    format!(
+        "social (HuNavSim): intimate {:.1} %, personal {:.1} %, social {:.1} % of the ticks; {closest}, on average {:.2} m; stood {:.1} s; path {:.2} m, turned {:.2} rad",
+        f.intimate_space_intrusions,
+        f.personal_space_intrusions,
+        f.social_space_intrusions,
+        f.avg_closest_person,
+        f.time_not_moving,
+        f.path_length,
+        f.cumulative_heading_changes
+    )
+}

@@ -184,6 +184,7 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
             figures.switches_per_minute,
             figures.mean_goal_lifetime_s
         )?;
+        say!("{}", output::social_line(&figures.social))?;
         if let Some(s) = &stem {
             say!(
                 "wrote {} and {}",

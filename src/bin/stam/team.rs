@@ -179,6 +179,7 @@ pub fn play(w: &World, world_path: &Path, p: Play) -> Result<ExitCode> {
             f.switches_per_minute,
             f.mean_goal_lifetime_s
         )?;
+        say!("    {}", crate::output::social_line(&f.social))?;
     }
     if let Some(closest) = figures.closest_goals_m {
         say!("closest two goals over the run: {closest:.2} m apart")?;
