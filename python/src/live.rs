@@ -9,7 +9,7 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use stam::geom::Point2;
-use stam::live::{Drive, PlayOptions, RobotMode, Schedule};
+use stam::live::{PlayOptions, Schedule};
 use stam::report::{TeamTickReport, TickReport};
 use stam::timeline::Sighting;
 use std::sync::Arc;
@@ -97,16 +97,17 @@ impl Live {
         start: Option<f64>,
     ) -> PyResult<Self> {
         Schedule::check_rate(rate).map_err(|e| PyValueError::new_err(e.to_string()))?;
-        let mode = match robot {
-            "drive" => RobotMode::Drive(Drive { speed, ..Drive::default() }),
-            "fixed" => RobotMode::Fixed,
+        let drive = match robot {
+            "drive" => true,
+            "fixed" => false,
             other => {
                 return Err(PyValueError::new_err(format!(
                     "robot must be 'drive' or 'fixed', got '{other}'"
                 )));
             }
         };
-        let options = PlayOptions { mode, switch_margin: margin, full, horizon, robot_speed: None };
+        let options =
+            PlayOptions { switch_margin: margin, full, horizon, ..PlayOptions::driving(drive, speed) };
         options.live_params().map_err(stam_err)?;
         let index = space_index(&world.world, space)?;
         let from = arrays::finite("start", start.unwrap_or(world.world.time))?;

@@ -155,7 +155,9 @@ impl Default for PlayOptions {
 }
 
 impl PlayOptions {
-    /// A robot that drives at `speed` m/s (`drive`), or stands (`!drive`).
+    /// A robot that drives at `speed` m/s (`drive`), or stands where it is told (`!drive`), the
+    /// other options the defaults: what `stam play --robot drive|fixed --speed` and Python's
+    /// `Live(robot=…, speed=…)` ask for.
     pub fn driving(drive: bool, speed: f64) -> Self {
         let mode =
             if drive { RobotMode::Drive(Drive { speed, ..Drive::default() }) } else { RobotMode::Fixed };
@@ -273,16 +275,10 @@ impl<'a> Player<'a> {
     }
 
     /// The robot's radius, metres, for the social metrics of the run's figures (they measure
-    /// from its edge, as HuNavSim's evaluator does).
+    /// from its edge, as HuNavSim's evaluator does). Before the first step: it starts the
+    /// figures afresh.
     pub fn with_robot_radius(mut self, radius: f64) -> Self {
         self.run = RunSummary::with_robot_radius(radius);
-        self
-    }
-
-    /// People reported from outside stay present for `timeout` seconds after their last report
-    /// (0, the default: only at the time they were reported for).
-    pub fn with_person_timeout(mut self, timeout: f64) -> Self {
-        self.people.timeout = timeout;
         self
     }
 
@@ -349,10 +345,6 @@ impl<'a> Player<'a> {
     /// The loop.
     pub fn live(&self) -> &Live<'a> {
         &self.live
-    }
-    /// The space it runs over.
-    pub fn space(&self) -> &'a dyn Space {
-        self.space
     }
     /// Where the robot is now (after the last step's drive).
     pub fn robot(&self) -> Pose2 {

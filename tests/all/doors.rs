@@ -5,7 +5,7 @@
 
 use stam::formats::topics::{Changes, Frame, MapsOf, TopicTree, Topics};
 use stam::live::{PlayOptions, Schedule};
-use stam::report::{TeamTickReport, TickReport};
+use stam::report::{SummaryLine, TeamTickReport, TickReport};
 use std::path::PathBuf;
 
 fn root() -> PathBuf {
@@ -90,14 +90,14 @@ fn stam_play_is_the_librarys_player_line_for_line_on_every_bundled_world() {
                 let r = TeamTickReport::of(p.ids(), &step.tick, areas, &step.poses);
                 want.push(serde_json::to_value(r).expect("JSON"));
             }
-            want.push(serde_json::json!({ "schema": 1, "summary": p.figures() }));
+            want.push(serde_json::to_value(SummaryLine::new(p.figures())).expect("JSON"));
         } else {
             let mut p = w.player(0, &options, schedule.dt()).expect("player");
             for k in 0..schedule.ticks {
                 let step = p.step(schedule.time(k)).expect("step");
                 want.push(serde_json::to_value(TickReport::of(&step.tick, areas, step.robot)).expect("JSON"));
             }
-            want.push(serde_json::json!({ "schema": 1, "summary": p.figures() }));
+            want.push(serde_json::to_value(SummaryLine::new(p.figures())).expect("JSON"));
         }
         assert_eq!(lines.len(), want.len(), "{file}");
         for (k, (got, want)) in lines.into_iter().zip(want).enumerate() {

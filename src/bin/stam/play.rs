@@ -5,7 +5,7 @@ use crate::{bad, bad_at};
 use anyhow::Result;
 use clap::Args;
 use stam::formats::topics::TopicTree;
-use stam::live::{Drive, MAX_RATE, MAX_TICKS, MIN_RATE, PlayOptions, RobotMode, Schedule, ScheduleError};
+use stam::live::{MAX_RATE, MAX_TICKS, MIN_RATE, PlayOptions, Schedule, ScheduleError};
 use stam::report::{SummaryLine, TickReport};
 use stam::timeline::MAX_TIME;
 use std::path::PathBuf;
@@ -65,15 +65,10 @@ pub fn play(a: PlayArgs) -> Result<ExitCode> {
     let w = stam::world::load(&a.world).map_err(bad_at)?;
     let schedule = Schedule::over(&w.timeline, w.time, a.from, a.to, a.rate).map_err(schedule_error)?;
     let options = PlayOptions {
-        mode: if a.robot == "fixed" {
-            RobotMode::Fixed
-        } else {
-            RobotMode::Drive(Drive { speed: a.speed, ..Drive::default() })
-        },
         switch_margin: a.margin,
         full: a.full,
         horizon: a.horizon,
-        robot_speed: None,
+        ..PlayOptions::driving(a.robot != "fixed", a.speed)
     };
     options.live_params().map_err(|e| match e {
         stam::Error::Param(p) if p.of == "horizon" => bad(format!("--horizon: {p}")),
